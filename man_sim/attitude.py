@@ -158,6 +158,24 @@ def euler_to_dcm(roll, pitch, yaw) -> np.ndarray:
     return np.array(euler_to_dcm_nb(float(roll), float(pitch), float(yaw))).reshape(3, 3)
 
 
+def euler_to_dcm_batch(roll, pitch, yaw) -> np.ndarray:
+    """C_b^n (N, 3, 3) from arrays of Euler 3-2-1 angles (rad), vectorised (Groves eq. 2.22)."""
+    cr, sr = np.cos(roll), np.sin(roll)
+    cp, sp = np.cos(pitch), np.sin(pitch)
+    cy, sy = np.cos(yaw), np.sin(yaw)
+    c = np.empty(np.shape(roll) + (3, 3))
+    c[..., 0, 0] = cp * cy
+    c[..., 0, 1] = -cr * sy + sr * sp * cy
+    c[..., 0, 2] = sr * sy + cr * sp * cy
+    c[..., 1, 0] = cp * sy
+    c[..., 1, 1] = cr * cy + sr * sp * sy
+    c[..., 1, 2] = -sr * cy + cr * sp * sy
+    c[..., 2, 0] = -sp
+    c[..., 2, 1] = sr * cp
+    c[..., 2, 2] = cr * cp
+    return c
+
+
 def dcm_to_euler(c) -> np.ndarray:
     """(roll, pitch, yaw) from C_b^n (3, 3)."""
     c = np.asarray(c, dtype=float)

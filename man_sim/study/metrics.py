@@ -1,0 +1,158 @@
+"""Navigation error metrics: the drift figures of the run rows (DESIGN.md "Run row").
+
+Errors are estimate − truth at the estimate's time stamps:
+
+* ``vel_err`` — ‖v̂ⁿ − vⁿ‖ (m/s), the thesis' "velocity drift" (norm of the NED error);
+* ``alt_err`` — |ĥ − h| (m), altitude drift;
+* ``hpos_err`` — horizontal position error (m): (δlat·(R_N + h), δlon·(R_E + h)·cos lat),
+  R_N, R_E from :func:`man_sim.earth.radii` (Groves 2013 eq. 2.105-2.106);
+* ``att_err`` — the rotation angle of C_true^T·C_est (deg), i.e. the smallest rotation that
+  takes the true body frame to the estimated one (independent of the Euler singularities).
+
+:func:`drift_metrics` reduces them over an evaluation window to the run-row metrics
+``vel_drift, alt_drift, hpos_drift, att_err`` (absolute error at the end of the window) with
+``*_rms`` and ``*_max``. :func:`nees` is the normalised estimation error squared with the
+filter's *diagonal* covariance (what a NavSolution stores), per sample, averaged over the
+window: ≈ 1 per state for a consistent filter.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pandas as pd
+
+from man_sim.attitude import euler_to_dcm_batch
+from man_sim.earth import radii
+
+#: The four headline metrics, with units, in the order of the tables.
+METRICS: dict[str, str] = {
+    "vel_drift": "m/s",
+    "alt_drift": "m",
+    "hpos_drift": "m",
+    "att_err": "deg",
+}
+#: Column of :func:`errors` behind each metric.
+SOURCE: dict[str, str] = {
+    "vel_drift": "vel_err",
+    "alt_drift": "alt_err",
+    "hpos_drift": "hpos_err",
+    "att_err": "att_err",
+}
+#: Per-state error columns of :func:`errors` (m, m, m, m/s ×3, deg ×3).
+COMPONENTS: tuple[str, ...] = ("dn", "de", "dd", "dvn", "dve", "dvd", "droll", "dpitch", "dyaw")
+
+
+def _wrap(a: np.ndarray) -> np.ndarray:
+    return (a + np.pi) % (2.0 * np.pi) - np.pi
+
+
+def errors(t: np.ndarray, est: np.ndarray, truth: np.ndarray) -> pd.DataFrame:
+    """Error time series of a 9-state solution against the truth at the same times.
+
+    Parameters
+    ----------
+    t : (N,) s
+    est, truth : (N, 9) ``[lat lon h vn ve vd roll pitch yaw]`` (rad, m, m/s, rad)
+
+    Returns a DataFrame with ``t``, ``vel_err`` (m/s), ``alt_err`` (m), ``hpos_err`` (m),
+    ``att_err`` (deg) and the signed components :data:`COMPONENTS` (north/east/down position
+    error m, NED velocity error m/s, Euler-angle errors deg, yaw wrapped).
+    """
+    est = np.asarray(est, dtype=np.float64)
+    truth = np.asarray(truth, dtype=np.float64)
+    if est.shape != truth.shape or est.shape[1:] != (9,):
+        raise ValueError(f"shapes differ or are not (N, 9): {est.shape} vs {truth.shape}")
+    lat, h = truth[:, 0], truth[:, 2]
+    rn, re = radii(lat)
+    dn = (est[:, 0] - truth[:, 0]) * (rn + h)
+    de = _wrap(est[:, 1] - truth[:, 1]) * (re + h) * np.cos(lat)
+    dd = -(est[:, 2] - truth[:, 2])
+    dv = est[:, 3:6] - truth[:, 3:6]
+    datt = est[:, 6:9] - truth[:, 6:9]
+    datt[:, 2] = _wrap(datt[:, 2])
+    ct = euler_to_dcm_batch(truth[:, 6], truth[:, 7], truth[:, 8])
+    ce = euler_to_dcm_batch(est[:, 6], est[:, 7], est[:, 8])
+    tr = np.einsum("nij,nij->n", ct, ce)  # trace(C_tᵀ C_e)
+    ang = np.degrees(np.arccos(np.clip(0.5 * (tr - 1.0), -1.0, 1.0)))
+    d = {
+        "t": np.asarray(t, dtype=np.float64),
+        "vel_err": np.linalg.norm(dv, axis=1),
+        "alt_err": np.abs(dd),
+        "hpos_err": np.hypot(dn, de),
+        "att_err": ang,
+        "dn": dn,
+        "de": de,
+        "dd": dd,
+        "dvn": dv[:, 0],
+        "dve": dv[:, 1],
+        "dvd": dv[:, 2],
+        "droll": np.degrees(datt[:, 0]),
+        "dpitch": np.degrees(datt[:, 1]),
+        "dyaw": np.degrees(datt[:, 2]),
+    }
+    return pd.DataFrame(d)
+
+
+def window_mask(t: np.ndarray, start: float | None, end: float | None) -> np.ndarray:
+    """Boolean mask of ``start <= t <= end`` (None = open)."""
+    t = np.asarray(t)
+    m = np.ones(len(t), dtype=bool)
+    if start is not None:
+        m &= t >= start - 1e-9
+    if end is not None:
+        m &= t <= end + 1e-9
+    return m
+
+
+def drift_metrics(err: pd.DataFrame, start: float | None = None, end: float | None = None) -> dict:
+    """Run-row metrics over the window [start, end] of an :func:`errors` frame.
+
+    ``vel_drift, alt_drift, hpos_drift, att_err``: the error at the last sample of the
+    window; ``*_rms``: root mean square over the window; ``*_max``: maximum. A window without
+    samples, or a solution that is non-finite anywhere in it (a diverged filter), gives NaN.
+    """
+    m = window_mask(err["t"].to_numpy(), start, end)
+    out = {}
+    for name, col in SOURCE.items():
+        v = err[col].to_numpy()[m]
+        if len(v) == 0 or not np.isfinite(v).all():
+            out[name] = out[f"{name}_rms"] = out[f"{name}_max"] = math.nan
+            continue
+        out[name] = float(v[-1])
+        out[f"{name}_rms"] = float(np.sqrt(np.mean(v * v)))
+        out[f"{name}_max"] = float(v.max())
+    return out
+
+
+def nees(err_states: np.ndarray, p_diag: np.ndarray) -> np.ndarray:
+    """NEES per sample with a diagonal covariance: Σᵢ eᵢ²/Pᵢᵢ (N,) over the given states.
+
+    ``err_states`` (N, k) estimate − truth in the filter's own units (rad, m, m/s);
+    ``p_diag`` (N, k) the matching covariance diagonal. For a consistent filter the mean is ≈ k.
+    """
+    e = np.asarray(err_states, dtype=np.float64)
+    p = np.asarray(p_diag, dtype=np.float64)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.sum(e * e / p, axis=1)
+
+
+def state_errors(est: np.ndarray, truth: np.ndarray) -> np.ndarray:
+    """(N, 9) estimate − truth in state units (rad, m, m/s, rad) with longitude and yaw wrapped
+    — the vector :func:`nees` normalises."""
+    e = np.asarray(est, dtype=np.float64) - np.asarray(truth, dtype=np.float64)
+    e[:, 1] = _wrap(e[:, 1])
+    e[:, 8] = _wrap(e[:, 8])
+    return e
+
+
+def decimate(err: pd.DataFrame, every_s: float = 1.0) -> pd.DataFrame:
+    """Rows of ``err`` at multiples of ``every_s`` (plus the last row): the sweep's series."""
+    t = err["t"].to_numpy()
+    if len(t) == 0:
+        return err
+    k = np.round((t - t[0]) / every_s, 6)
+    keep = np.isclose(k, np.round(k), atol=1e-6)
+    keep[-1] = True
+    return err.loc[keep].reset_index(drop=True)

@@ -1,0 +1,403 @@
+"""One navigation run end to end: truth → sensors → INS alone / MAN UKF → metrics.
+
+A run is named by a :class:`RunKey` (the sweep's grid axes) and shaped by :class:`Settings`
+(what a study holds fixed). Everything random derives from one root ``SeedSequence`` per
+(study seed, scenario, seed) — :func:`root_seed` — through named streams:
+
+* ``flight`` → the JSBSim/turbulence seed (an int, so the truth cache can key on it);
+* ``sensors`` → :func:`man_sim.sensors.synthesize` (which splits it into ``imu/gyro``,
+  ``imu/accel``, ``airdata/*``, ``gps``);
+* ``vdm`` → the signs of the VDM coefficient error.
+
+So every architecture and every VDM error of a (scenario, seed, grade) sees the same sensor
+draws, every grade sees the same flight and air data (common random numbers), and a run's
+numbers do not depend on which worker ran it or what else was in the sweep. ``python -m
+man_sim run --seed N`` is the sweep run with study seed 0 and seed N.
+
+GPS: a scenario with ``gps.outage_start_s`` flies with GPS up to the outage; the 15-state
+GPS/INS EKF (:mod:`man_sim.nav.gpsins`) runs to it and INS alone and the MAN filter start
+from its solution there, with the increments corrected by its bias estimates — as a real
+system would. Without an outage, GPS is denied from t = 0 and both start from the truth.
+
+:func:`run_one` never raises for a failing run: a crashed flight, a diverged filter or any
+exception is a row with ``status`` ``crashed``/``diverged``/``error`` and its ``message``.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+import time
+import traceback
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from man_sim.seeds import child, int_seed, rng
+from man_sim.study.metrics import decimate, drift_metrics, errors, nees, state_errors
+
+#: Architectures a run may have: INS alone and the MAN filter's four (thesis §4).
+ARCHITECTURES: tuple[str, ...] = ("ins", "baseline", "airspeed", "altimeter", "airspeed_altimeter")
+#: Wind settings: the scenario's own wind block, or calm / Dryden of an intensity.
+WINDS: tuple[str, ...] = ("scenario", "calm", "light", "moderate", "severe")
+#: The 9 navigation states compared with the truth.
+NAV9: list[str] = ["lat", "lon", "h", "vn", "ve", "vd", "roll", "pitch", "yaw"]
+#: Default initial covariance of the MAN filter (variances: rad², m², (m/s)², rad², (rad/s)²):
+#: lat/lon 0.6 m, h 1 m, velocity 0.1 m/s, attitude and rates 1e-3.
+P0_DEFAULT = np.array([1e-14, 1e-14, 1.0] + [0.01] * 3 + [1e-6] * 3 + [1e-6] * 3)
+
+
+@dataclass(frozen=True)
+class RunKey:
+    """The grid axes of one run. ``vdm_error`` in percent; ``rate_hz`` the IMU/filter rate."""
+
+    scenario: str
+    seed: int
+    architecture: str
+    imu_grade: str
+    vdm_error: float = 0.0
+    wind: str = "scenario"
+    rate_hz: float = 100.0
+    r_scale: float = 1.0
+
+    def run_id(self) -> str:
+        """Readable, unique and stable identifier (the file name of the run's row)."""
+        err = "na" if self.architecture == "ins" else f"{self.vdm_error:g}"
+        return (f"{Path(self.scenario).stem}_s{self.seed}_{self.imu_grade}_{self.architecture}"
+                f"_e{err}_{self.wind}_{self.rate_hz:g}hz_r{self.r_scale:g}")  # fmt: skip
+
+
+@dataclass(frozen=True)
+class Settings:
+    """What a study holds fixed. ``window`` = (start_s, end_s) of the evaluation window (None:
+    from the GPS outage, or t = 0, to the end); ``duration_s`` overrides the scenarios'."""
+
+    study_seed: int = 0
+    tuning: str = "man-sim"
+    vdm_mode: str = "random_sign"
+    vdm_subset: tuple[str, ...] | None = None
+    duration_s: float | None = None
+    window: tuple[float | None, float | None] = (None, None)
+    sensors_json: str = "{}"
+    sigma: tuple[float, float, float] = (1e-3, 2.0, 0.0)
+
+    @property
+    def sensors(self) -> dict:
+        """The study's SensorConfig overrides (held as canonical JSON so Settings hashes)."""
+        import json
+
+        return json.loads(self.sensors_json)
+
+    def token(self) -> str:
+        """Canonical text of the settings (part of the sweep's identity)."""
+        import json
+
+        d = asdict(self)
+        return json.dumps(d, sort_keys=True, default=str)
+
+
+def root_seed(study_seed: int, scenario: str, seed: int) -> np.random.SeedSequence:
+    """Root SeedSequence of the runs over (scenario, seed) in a study."""
+    return child(np.random.SeedSequence(int(study_seed)), "run", Path(scenario).stem, str(seed))
+
+
+# --------------------------------------------------------------------------- scenario & truth
+
+
+def scenario_for(key: RunKey, settings: Settings):
+    """(Scenario, path) with the wind and duration overrides of ``key``/``settings`` applied."""
+    from man_sim.flight.scenario import load_scenario
+
+    sc, path = load_scenario(key.scenario)
+    upd = {}
+    if settings.duration_s is not None:
+        upd["duration_s"] = float(settings.duration_s)
+    if key.wind == "calm":
+        upd["wind"] = sc.wind.model_copy(update={"enabled": False})
+    elif key.wind != "scenario":
+        tb = sc.wind.turbulence.model_copy(
+            update={"enabled": True, "intensity": key.wind, "w20_mps": None}
+        )
+        upd["wind"] = sc.wind.model_copy(update={"enabled": True, "turbulence": tb})
+    return (sc.model_copy(update=upd) if upd else sc), path
+
+
+@functools.lru_cache(maxsize=4)
+def _truth_cached(scenario: str, seed: int, wind: str, settings: Settings):
+    from man_sim.flight.cache import cached_fly
+
+    key = RunKey(scenario, seed, "ins", "ideal", wind=wind)
+    sc, path = scenario_for(key, settings)
+    fseed = int_seed(root_seed(settings.study_seed, scenario, seed), "flight")
+    truth, _ = cached_fly(sc, fseed, sc.aircraft_xml(path), scenario_path=str(path))
+    return sc, truth, fseed
+
+
+def truth_for(key: RunKey, settings: Settings):
+    """(Scenario, Truth, flight seed) of the run, flown once per process and disk-cached."""
+    return _truth_cached(key.scenario, key.seed, key.wind, settings)
+
+
+# --------------------------------------------------------------------------- sensors
+
+
+def sensor_config(key: RunKey, settings: Settings, outage_start: float | None) -> dict:
+    """The SensorConfig dict of a run: the study's overrides, the grade and rate of ``key``,
+    and the scenario's GPS outage (GPS valid before it)."""
+    cfg = {k: dict(v) if isinstance(v, dict) else v for k, v in settings.sensors.items()}
+    imu = dict(cfg.get("imu", {}))
+    imu.update(grade=key.imu_grade, rate=key.rate_hz)
+    cfg["imu"] = imu
+    if outage_start is not None:
+        gps = dict(cfg.get("gps", {}))
+        gps["outages"] = [(float(outage_start), 1e9)]
+        cfg["gps"] = gps
+    return cfg
+
+
+@functools.lru_cache(maxsize=4)
+def _sensors_cached(key: RunKey, settings: Settings):
+    from man_sim.sensors import synthesize
+
+    sc, truth, _ = truth_for(key, settings)
+    root = root_seed(settings.study_seed, key.scenario, key.seed)
+    cfg = sensor_config(key, settings, sc.gps.outage_start_s)
+    return synthesize(truth, cfg, child(root, "sensors"), source=f"{key.scenario}: sensors")
+
+
+def sensors_for(key: RunKey, settings: Settings):
+    """SensorLog of the run (shared by every architecture and VDM error of the same grade)."""
+    k = RunKey(key.scenario, key.seed, "ins", key.imu_grade, 0.0, key.wind, key.rate_hz, 1.0)
+    return _sensors_cached(k, settings)
+
+
+def _on_grid(t_grid: np.ndarray, ts: np.ndarray, vals: np.ndarray) -> np.ndarray:
+    """Samples ``vals`` at times ``ts`` placed on the filter steps of ``t_grid`` they coincide
+    with (to 1 µs); NaN on the other steps (no sample that step)."""
+    out = np.full(len(t_grid), np.nan)
+    if len(ts) == 0:
+        return out
+    idx = np.searchsorted(t_grid, ts - 1e-6)
+    ok = (idx < len(t_grid)) & (np.abs(t_grid[np.minimum(idx, len(t_grid) - 1)] - ts) < 1e-6)
+    out[idx[ok]] = vals[ok]
+    return out
+
+
+@dataclass
+class NavInputs:
+    """The filter-rate streams of one run (N steps, row k over (t[k-1], t[k]])."""
+
+    t: np.ndarray
+    rows: np.ndarray  # truth row of each step
+    dv: np.ndarray
+    dth: np.ndarray
+    truth9: np.ndarray
+    truth_rates: np.ndarray
+    controls: np.ndarray
+    rho: np.ndarray
+    tas: np.ndarray
+    alpha: np.ndarray
+    beta: np.ndarray
+    h: np.ndarray
+
+
+def nav_inputs(truth, log) -> NavInputs:
+    """Align the SensorLog's IMU increments (rate f ≤ log rate) and air data with the truth."""
+    d = truth.data
+    tt = d["t"].to_numpy()
+    t = np.concatenate([[tt[0]], log.imu_t])
+    rows = np.searchsorted(tt, t - 1e-9)
+    if np.any(np.abs(tt[rows] - t) > 1e-6):
+        raise ValueError("IMU time stamps do not fall on truth rows")
+    dv = np.vstack([np.zeros(3), log.imu_dv])
+    dth = np.vstack([np.zeros(3), log.imu_dtheta])
+    sub = d.iloc[rows]
+    return NavInputs(
+        t=t,
+        rows=rows,
+        dv=dv,
+        dth=dth,
+        truth9=sub[NAV9].to_numpy(np.float64),
+        truth_rates=sub[["p_i", "q_i", "r_i"]].to_numpy(np.float64),
+        controls=sub[["de", "da", "dr", "throttle"]].to_numpy(np.float64),
+        rho=sub["rho"].to_numpy(np.float64),
+        tas=_on_grid(t, log.pitot_t, log.pitot_tas),
+        alpha=_on_grid(t, log.vane_t, log.vane_alpha),
+        beta=_on_grid(t, log.vane_t, log.vane_beta),
+        h=_on_grid(t, log.baro_t, log.baro_h),
+    )
+
+
+# --------------------------------------------------------------------------- initial state
+
+
+@dataclass
+class Start:
+    """Where INS alone and the MAN filter start: step index ``k0`` of the nav inputs, the 9-state
+    ``x9``, the IMU bias estimates removed from the increments after it, and the source."""
+
+    k0: int
+    x9: np.ndarray
+    bias_accel: np.ndarray
+    bias_gyro: np.ndarray
+    source: str  # "truth" | "gps/ins"
+    gpsins: object | None = None
+
+
+def start_state(sc, inp: NavInputs, log, grade_name: str, sensors_cfg: dict) -> Start:
+    """Initial conditions: the truth at t = 0 without outage; the GPS/INS solution at the
+    outage otherwise (Groves 2013 §14.2 loosely-coupled EKF, :mod:`man_sim.nav.gpsins`)."""
+    t_out = sc.gps.outage_start_s
+    if t_out is None or t_out <= inp.t[0]:
+        return Start(0, inp.truth9[0].copy(), np.zeros(3), np.zeros(3), "truth")
+    from man_sim.nav.gpsins import GpsInsNoise, run_gpsins
+    from man_sim.sensors import GpsConfig, resolve_grade
+
+    k0 = int(np.searchsorted(inp.t, t_out - 1e-9))
+    if k0 >= len(inp.t) - 1:
+        raise ValueError(f"GPS outage at {t_out} s is after the end of the sortie")
+    noise = GpsInsNoise.from_grade(
+        resolve_grade(grade_name), GpsConfig(**sensors_cfg.get("gps", {}))
+    )
+    gpos = np.column_stack([log.gps_lat, log.gps_lon, log.gps_h])
+    gvel = np.column_stack([log.gps_vn, log.gps_ve, log.gps_vd])
+    res = run_gpsins(inp.t[: k0 + 1], inp.dv[: k0 + 1], inp.dth[: k0 + 1], log.gps_t, gpos, gvel,
+                     log.gps_valid, inp.truth9[0], noise=noise)  # fmt: skip
+    if res.status != "ok":
+        raise RuntimeError(f"GPS/INS before the outage: {res.message}")
+    return Start(k0, res.x[-1].copy(), res.bias_accel[-1].copy(), res.bias_gyro[-1].copy(),
+                 "gps/ins", res)  # fmt: skip
+
+
+# --------------------------------------------------------------------------- one run
+
+
+@dataclass
+class RunResult:
+    """The tidy run row, the 1 Hz error series (sweep plots) and, on request, the full solution
+    (``nav``: a DataFrame of the estimate, its σ and the errors at the filter rate)."""
+
+    row: dict
+    series: pd.DataFrame
+    nav: pd.DataFrame | None = None
+
+
+def _fail_row(row: dict, status: str, message: str) -> dict:
+    from man_sim.study.metrics import METRICS
+
+    row.update(status=status, message=message)
+    for m in METRICS:
+        for s in ("", "_rms", "_max"):
+            row.setdefault(m + s, math.nan)
+    row.setdefault("nees", math.nan)
+    return row
+
+
+def run_one(key: RunKey, settings: Settings = Settings(), keep_solution: bool = False) -> RunResult:
+    """Fly (or reuse) the truth, synthesize the sensors, run INS alone or the MAN filter of
+    ``key.architecture`` and reduce the errors to the run row. Never raises for a bad run."""
+    wall0 = time.perf_counter()
+    root = root_seed(settings.study_seed, key.scenario, key.seed)
+    row: dict = {"run_id": key.run_id(), **asdict(key)}
+    if key.architecture == "ins":
+        row["vdm_error"] = math.nan
+    row.update(tuning=settings.tuning if key.architecture != "ins" else "",
+               flight_seed=int_seed(root, "flight"),
+               sensor_seed=str(child(root, "sensors").spawn_key),
+               vdm_seed=str(child(root, "vdm").spawn_key) if key.architecture != "ins" else "")  # fmt: skip
+    empty = pd.DataFrame(columns=["run_id", "t", "vel_err", "alt_err", "hpos_err", "att_err"])
+    try:
+        sc, truth, _ = truth_for(key, settings)
+        if truth.meta.get("status", "ok") != "ok":
+            row = _fail_row(row, "crashed", f"flight: {truth.meta.get('message', '')}")
+            row["wall_s"] = time.perf_counter() - wall0
+            return RunResult(row, empty)
+        log = sensors_for(key, settings)
+        inp = nav_inputs(truth, log)
+        cfg = sensor_config(key, settings, sc.gps.outage_start_s)
+        st = start_state(sc, inp, log, key.imu_grade, cfg)
+        est, p_diag, status, message = _navigate(key, settings, inp, st, root)
+    except KeyboardInterrupt:
+        raise
+    except Exception as exc:  # a failing run is a row, never a crash of the sweep
+        tb = traceback.extract_tb(exc.__traceback__)[-1]
+        msg = f"{type(exc).__name__}: {exc} ({Path(tb.filename).name}:{tb.lineno})"
+        row = _fail_row(row, "error", msg)
+        row["wall_s"] = time.perf_counter() - wall0
+        return RunResult(row, empty)
+    k0 = st.k0
+    t = inp.t[k0:]
+    err = errors(t, est, inp.truth9[k0:])
+    w0 = settings.window[0] if settings.window[0] is not None else float(t[0])
+    w1 = settings.window[1]
+    row.update(drift_metrics(err, w0, w1))
+    row["start"] = st.source
+    row["t_start"] = float(t[0])
+    row["t_end"] = float(t[-1] if w1 is None else min(w1, t[-1]))
+    if p_diag is not None:
+        from man_sim.study.metrics import window_mask
+
+        m = window_mask(t, w0, w1)
+        e9 = state_errors(est, inp.truth9[k0:])
+        nv = nees(e9[m], p_diag[m, :9])
+        row["nees"] = float(np.mean(nv) / 9.0) if np.isfinite(nv).all() and len(nv) else math.nan
+    else:
+        row["nees"] = math.nan
+    row["status"] = status
+    row["message"] = message
+    ser = decimate(err[["t", "vel_err", "alt_err", "hpos_err", "att_err"]])
+    ser.insert(0, "run_id", row["run_id"])
+    nav = None
+    if keep_solution:
+        nav = _solution_frame(t, est, p_diag, err, inp.truth9[k0:])
+    row["wall_s"] = time.perf_counter() - wall0
+    return RunResult(row, ser, nav)
+
+
+def _navigate(key: RunKey, settings: Settings, inp: NavInputs, st: Start, root):
+    """(estimate (N-k0, 9), P diagonal (N-k0, 12) or None, status, message) of the run."""
+    k0 = st.k0
+    t = inp.t[k0:]
+    dtv = np.diff(t, prepend=t[0])
+    dv = inp.dv[k0:] - st.bias_accel * dtv[:, None]
+    dth = inp.dth[k0:] - st.bias_gyro * dtv[:, None]
+    if key.architecture == "ins":
+        from man_sim.nav.ins import run_ins
+
+        est = run_ins(st.x9, t, dv, dth)
+        ok = np.isfinite(est).all()
+        return est, None, "ok" if ok else "diverged", "" if ok else "non-finite INS state"
+    from man_sim.airframe import load_airframe
+    from man_sim.nav.man import ManInputs, run_man, tuning
+
+    sc, _, _ = truth_for(key, settings)
+    af = load_airframe(sc.aircraft_xml())
+    if key.vdm_error > 0:
+        af = af.perturbed(key.vdm_error, settings.vdm_mode, rng(root, "vdm"),
+                          list(settings.vdm_subset) if settings.vdm_subset else None)  # fmt: skip
+    gyro = np.empty_like(dth)
+    gyro[1:] = dth[1:] / dtv[1:, None]
+    gyro[0] = gyro[1] if len(gyro) > 1 else 0.0
+    mi = ManInputs(t, dv, gyro, inp.controls[k0:], inp.rho[k0:], inp.tas[k0:],
+                   inp.alpha[k0:], inp.beta[k0:], inp.h[k0:])  # fmt: skip
+    q, r = tuning(settings.tuning, float(np.median(np.diff(t))))
+    r = r * key.r_scale
+    x0 = np.concatenate([st.x9, gyro[1] if len(t) > 1 else np.zeros(3)])
+    a, b, kp = settings.sigma
+    res = run_man(mi, key.architecture, af, x0, P0_DEFAULT, q=q, r=r, tune=settings.tuning,
+                  alpha=a, beta=b, kappa=kp)  # fmt: skip
+    return res.x[:, :9], res.P_diag, res.status, res.message
+
+
+def _solution_frame(t, est, p_diag, err, truth9) -> pd.DataFrame:
+    """nav.parquet content: t, truth, estimate, σ (if a filter) and the errors."""
+    d = {"t": t}
+    for i, n in enumerate(NAV9):
+        d[f"true_{n}"] = truth9[:, i]
+        d[f"est_{n}"] = est[:, i]
+        if p_diag is not None:
+            d[f"sigma_{n}"] = np.sqrt(p_diag[:, i])
+    f = pd.DataFrame(d)
+    return pd.concat([f, err.drop(columns=["t"])], axis=1)

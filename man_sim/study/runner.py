@@ -1,0 +1,333 @@
+"""The sweep runner: a study's grid on joblib (loky, dask, ray), persisted run by run.
+
+Layout of a result folder ``results/<study>/<YYYY-MM-DD_HHMMSS>/``::
+
+    study.yaml        the study file as run (what --resume re-reads)
+    manifest.json     study, settings, package versions, git commit, host, start/end, status
+    runs/<id>.json    one finished run row each, written atomically (tmp + rename) as it
+                      completes — a killed sweep keeps every finished run
+    series/<id>.parquet   its 1 Hz error series (written before the row: row present = done)
+    runs.parquet, runs.csv, series.parquet   consolidated at the end (tidy run rows)
+    tables/ plots/ report.md
+
+Order of work: first every truth the grid needs is flown once per (scenario, seed, wind), in
+parallel, into the content-hashed truth cache (:mod:`man_sim.flight.cache`); then the runs.
+Workers keep the truth and sensor logs they last used in memory, and the run order puts runs
+over one truth next to each other. A run's numbers depend only on its key and the settings
+(:mod:`man_sim.study.pipeline`), never on the worker or backend.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import platform
+import socket
+import subprocess
+import sys
+import time
+from contextlib import contextmanager
+from datetime import datetime
+from pathlib import Path
+
+import pandas as pd
+
+from man_sim import ROOT, __version__
+from man_sim.errors import ConfigError
+from man_sim.study.pipeline import RunKey, Settings, run_one, truth_for
+from man_sim.study.spec import Study
+
+#: Rough costs on this 2-core machine, for --dry-run (s per simulated second).
+EST_FLIGHT_S_PER_S = 1.0 / 250.0
+EST_MAN_S_PER_STEP = 30e-6
+EST_INS_S_PER_STEP = 1e-6
+EST_RUN_OVERHEAD_S = 0.05
+
+
+# --------------------------------------------------------------------------- worker side
+
+
+def _fly_task(key: RunKey, settings: Settings) -> tuple[str, str, str]:
+    """Fly (or find in the cache) the truth of ``key``; returns (scenario, status, message)."""
+    try:
+        _, truth, _ = truth_for(key, settings)
+        return key.scenario, truth.meta.get("status", "ok"), truth.meta.get("message", "")
+    except Exception as exc:  # reported per run later, as a row with status error
+        return key.scenario, "error", f"{type(exc).__name__}: {exc}"
+
+
+def _run_task(key: RunKey, settings: Settings):
+    r = run_one(key, settings)
+    return r.row, r.series
+
+
+# --------------------------------------------------------------------------- backends
+
+
+@contextmanager
+def backend_context(backend: str, jobs: int, scheduler: str | None):
+    """joblib's backend for the sweep: ``loky`` (processes on this machine), ``dask`` (an
+    existing ``distributed`` scheduler at ``scheduler``, or a LocalCluster of ``jobs``
+    single-threaded worker processes) or ``ray`` (``ray.util.joblib``)."""
+    import joblib
+
+    if backend == "loky":
+        with joblib.parallel_config(backend="loky", n_jobs=jobs):
+            yield jobs
+    elif backend == "dask":
+        try:
+            from dask.distributed import Client, LocalCluster
+        except ImportError:
+            raise ConfigError("<command line>", "--backend",
+                              "dask needs the dask extra: pip install -e '.[dask]'") from None  # fmt: skip
+        if scheduler:
+            client = Client(scheduler)
+            cluster = None
+        else:
+            cluster = LocalCluster(n_workers=jobs, threads_per_worker=1, processes=True,
+                                   dashboard_address=None, host="127.0.0.1")  # fmt: skip
+            client = Client(cluster)
+        try:
+            n = max(1, len(client.scheduler_info().get("workers", {})))
+            with joblib.parallel_config(backend="dask", n_jobs=-1):
+                yield n
+        finally:
+            client.close()
+            if cluster is not None:
+                cluster.close()
+    elif backend == "ray":
+        try:
+            import ray
+            from ray.util.joblib import register_ray
+        except ImportError:
+            raise ConfigError("<command line>", "--backend",
+                              "ray is not installed: pip install -e '.[ray]'") from None  # fmt: skip
+        register_ray()
+        if not ray.is_initialized():
+            ray.init(address=scheduler, num_cpus=None if scheduler else jobs,
+                     include_dashboard=False)  # fmt: skip
+        with joblib.parallel_config(backend="ray", n_jobs=jobs):
+            yield jobs
+    else:
+        raise ConfigError("<command line>", "--backend", f"unknown backend {backend!r}")
+
+
+# --------------------------------------------------------------------------- persistence
+
+
+def _atomic_write(path: Path, data: bytes) -> None:
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    tmp.write_bytes(data)
+    os.replace(tmp, path)
+
+
+def save_run(outdir: Path, row: dict, series: pd.DataFrame) -> None:
+    """Persist one finished run: its series, then its row (the row's presence marks it done)."""
+    rid = row["run_id"]
+    sdir, rdir = outdir / "series", outdir / "runs"
+    sdir.mkdir(exist_ok=True)
+    rdir.mkdir(exist_ok=True)
+    if len(series):
+        tmp = sdir / f".{rid}.{os.getpid()}.tmp"
+        series.to_parquet(tmp, index=False)
+        os.replace(tmp, sdir / f"{rid}.parquet")
+    _atomic_write(rdir / f"{rid}.json", json.dumps(row, default=_json_default, indent=1).encode())
+
+
+def _json_default(o):
+    import numpy as np
+
+    if isinstance(o, np.integer | np.floating):
+        return o.item()
+    return str(o)
+
+
+def done_ids(outdir: Path) -> set[str]:
+    """run_ids whose rows are on disk."""
+    d = outdir / "runs"
+    return {p.stem for p in d.glob("*.json")} if d.is_dir() else set()
+
+
+def load_rows(outdir: Path, order: list[str] | None = None) -> pd.DataFrame:
+    """Every persisted row as a DataFrame (in ``order`` of run_ids when given)."""
+    rows = [json.loads(p.read_text()) for p in sorted((outdir / "runs").glob("*.json"))]
+    df = pd.DataFrame(rows)
+    if order is not None and len(df):
+        pos = {r: i for i, r in enumerate(order)}
+        df = df.assign(_o=df["run_id"].map(pos)).sort_values("_o").drop(columns="_o")
+    return df.reset_index(drop=True)
+
+
+def load_series(outdir: Path, ids: list[str]) -> pd.DataFrame:
+    parts = [pd.read_parquet(p) for i in ids if (p := outdir / "series" / f"{i}.parquet").is_file()]
+    if not parts:
+        return pd.DataFrame(columns=["run_id", "t", "vel_err", "alt_err", "hpos_err", "att_err"])
+    return pd.concat(parts, ignore_index=True)
+
+
+# --------------------------------------------------------------------------- manifest
+
+
+def _git_commit() -> str:
+    try:
+        out = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "HEAD"], capture_output=True,
+                             text=True, timeout=5)  # fmt: skip
+        dirty = subprocess.run(["git", "-C", str(ROOT), "status", "--porcelain", "--untracked-files=no"],
+                               capture_output=True, text=True, timeout=5).stdout.strip()  # fmt: skip
+        return out.stdout.strip() + ("-dirty" if dirty else "") if out.returncode == 0 else ""
+    except (OSError, subprocess.SubprocessError):
+        return ""
+
+
+def versions() -> dict[str, str]:
+    import importlib.metadata as md
+
+    out = {"man_sim": __version__, "python": sys.version.split()[0]}
+    for pkg in ("jsbsim", "numpy", "scipy", "filterpy", "pandas", "joblib", "numba", "pydantic",
+                "dask", "distributed"):  # fmt: skip
+        try:
+            out[pkg] = md.version(pkg)
+        except md.PackageNotFoundError:
+            pass
+    return out
+
+
+def new_outdir(study: Study, out: Path | None) -> Path:
+    """``out`` or ``results/<study>/<YYYY-MM-DD_HHMMSS>`` (a suffix if that exists already)."""
+    base = (
+        out
+        if out is not None
+        else ROOT / "results" / study.name / datetime.now().strftime("%Y-%m-%d_%H%M%S")
+    )
+    p, i = Path(base), 1
+    while p.exists() and any(p.iterdir()):
+        p = Path(f"{base}_{i}")
+        i += 1
+    return p
+
+
+# --------------------------------------------------------------------------- the sweep
+
+
+def estimate(study: Study, keys: list[RunKey], jobs: int) -> dict:
+    """Grid size and a rough wall-time estimate (s) for --dry-run."""
+    from man_sim.flight.cache import cache_dir, truth_key
+    from man_sim.seeds import int_seed
+    from man_sim.study.pipeline import root_seed, scenario_for
+
+    settings = study.settings()
+    flights = {(k.scenario, k.seed, k.wind) for k in keys}
+    to_fly, fly_s = 0, 0.0
+    for sc_name, seed, wind in flights:
+        sc, path = scenario_for(RunKey(sc_name, seed, "ins", "ideal", wind=wind), settings)
+        fseed = int_seed(root_seed(settings.study_seed, sc_name, seed), "flight")
+        if not (
+            cache_dir() / f"{sc.name}_{fseed}_{truth_key(sc, fseed, sc.aircraft_xml(path))}.parquet"
+        ).is_file():
+            to_fly += 1
+            fly_s += sc.duration_s * EST_FLIGHT_S_PER_S
+    run_s = 0.0
+    for k in keys:
+        sc, _ = scenario_for(k, settings)
+        steps = sc.duration_s * k.rate_hz
+        run_s += EST_RUN_OVERHEAD_S + steps * (
+            EST_INS_S_PER_STEP if k.architecture == "ins" else EST_MAN_S_PER_STEP
+        )
+    n_man = sum(k.architecture != "ins" for k in keys)
+    return {"runs": len(keys), "man_runs": n_man, "ins_runs": len(keys) - n_man,
+            "flights": len(flights), "flights_to_fly": to_fly,
+            "est_wall_s": (fly_s + run_s) / max(1, jobs) / 0.9}  # fmt: skip
+
+
+def sweep(study: Study, study_path: Path, outdir: Path, jobs: int = 1, backend: str = "loky",
+          scheduler: str | None = None, resume: bool = False, verbose: int = 1) -> Path:  # fmt: skip
+    """Run the study into ``outdir`` (creating it), skipping runs already persisted there when
+    ``resume``. Returns ``outdir``. Ctrl-C leaves a resumable folder and re-raises."""
+    from joblib import Parallel, delayed
+    from tqdm import tqdm
+
+    settings = study.settings()
+    keys = study.keys()
+    order = [k.run_id() for k in keys]
+    outdir.mkdir(parents=True, exist_ok=True)
+    manifest_path = outdir / "manifest.json"
+    manifest = json.loads(manifest_path.read_text()) if resume and manifest_path.is_file() else {}
+    manifest.update({
+        "study": study.model_dump(mode="json"), "study_file": str(study_path),
+        "settings": json.loads(settings.token()), "versions": versions(), "git_commit": _git_commit(),
+        "host": socket.gethostname(), "platform": platform.platform(), "backend": backend,
+        "jobs": jobs, "runs_total": len(keys), "status": "running",
+    })  # fmt: skip
+    manifest.setdefault("started", datetime.now().isoformat(timespec="seconds"))
+    manifest.setdefault("resumes", [])
+    if resume:
+        manifest["resumes"].append(datetime.now().isoformat(timespec="seconds"))
+    _atomic_write(manifest_path, json.dumps(manifest, indent=1).encode())
+    if not (outdir / "study.yaml").is_file():
+        _atomic_write(outdir / "study.yaml", Path(study_path).read_bytes())
+    done = done_ids(outdir) if resume else set()
+    todo = [k for k in keys if k.run_id() not in done]
+    t0 = time.perf_counter()
+    status = "finished"
+    try:
+        if todo:
+            with backend_context(backend, jobs, scheduler):
+                flights = {}
+                for k in todo:
+                    flights.setdefault((k.scenario, k.seed, k.wind), k)
+                fl = Parallel(return_as="generator_unordered")(
+                    delayed(_fly_task)(k, settings) for k in flights.values()
+                )
+                for _ in tqdm(fl, total=len(flights), desc="flights", unit="sortie",
+                              disable=verbose < 1, leave=False):  # fmt: skip
+                    pass
+                gen = Parallel(return_as="generator_unordered")(
+                    delayed(_run_task)(k, settings) for k in todo
+                )
+                bar = tqdm(total=len(todo), desc=study.name, unit="run", disable=verbose < 1,
+                           initial=0, dynamic_ncols=True)  # fmt: skip
+                for row, series in gen:
+                    save_run(outdir, row, series)
+                    bar.update(1)
+                    if verbose >= 2:
+                        tqdm.write(f"{row['run_id']}: {row['status']} vel {row.get('vel_drift', float('nan')):.3g} m/s "
+                                   f"alt {row.get('alt_drift', float('nan')):.3g} m ({row['wall_s']:.2f} s)")  # fmt: skip
+                bar.close()
+    except KeyboardInterrupt:
+        status = "interrupted"
+        raise
+    finally:
+        manifest["status"] = status
+        manifest["runs_done"] = len(done_ids(outdir))
+        manifest["wall_s"] = manifest.get("wall_s", 0.0) + (time.perf_counter() - t0)
+        manifest["ended"] = datetime.now().isoformat(timespec="seconds")
+        _atomic_write(manifest_path, json.dumps(manifest, indent=1).encode())
+    finish(outdir, study, order, manifest)
+    return outdir
+
+
+def finish(outdir: Path, study: Study, order: list[str], manifest: dict) -> dict[str, list[Path]]:
+    """Consolidate the rows and series, write tables, plots and report.md."""
+    runs = load_rows(outdir, order)
+    series = load_series(outdir, list(runs["run_id"])) if len(runs) else load_series(outdir, [])
+    _write_frame(runs, outdir / "runs.parquet", outdir / "runs.csv")
+    tmp = outdir / ".series.parquet.tmp"
+    series.to_parquet(tmp, index=False)
+    os.replace(tmp, outdir / "series.parquet")
+    from man_sim.study.plots import write_plots
+    from man_sim.study.report import write_report
+    from man_sim.study.tables import write_tables
+
+    tables = write_tables(runs, outdir / "tables", which=tuple(study.outputs.tables))
+    plots = write_plots(runs, series, outdir / "plots", which=tuple(study.outputs.plots))
+    report = write_report(outdir, study.model_dump(mode="json"), runs, tables, plots, manifest)
+    return {"tables": tables, "plots": plots, "report": [report]}
+
+
+def _write_frame(df: pd.DataFrame, parquet: Path, csv: Path) -> None:
+    tmp = parquet.with_name(f".{parquet.name}.tmp")
+    df.to_parquet(tmp, index=False)
+    os.replace(tmp, parquet)
+    tmpc = csv.with_name(f".{csv.name}.tmp")
+    df.to_csv(tmpc, index=False)
+    os.replace(tmpc, csv)

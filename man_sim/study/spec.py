@@ -1,0 +1,219 @@
+"""Study files (``studies/*.yaml``): schema, validation with file:key errors, grid expansion.
+
+A study file::
+
+    name: imu_grades                  # results/<name>/<date>/
+    description: ...
+    scenarios: [racetrack]            # names in scenarios/ or paths
+    seeds: 5                          # a count (0..n-1) or a list of seeds
+    study_seed: 2026                  # root of every random stream (man_sim.seeds)
+    grid:                             # the axes; each a list
+      architecture: [ins, baseline, airspeed, altimeter, airspeed_altimeter]
+      imu_grade: [automotive, industrial, tactical]
+      vdm_error: [0, 10]              # percent, >= 0
+      wind: [calm]                    # scenario | calm | light | moderate | severe
+      rate_hz: [100]                  # IMU = filter rate, must divide the truth log rate
+      r_scale: [1.0]                  # multiplies the filter's R
+    vdm: {mode: random_sign, subset: null}
+    tuning: man-sim                   # or thesis (Table 4.1)
+    duration_s: null                  # override the sorties' length (short CI sorties)
+    window: {start_s: null, end_s: null}   # evaluation window (default outage/start → end)
+    sensors: {}                       # SensorConfig overrides (pitot, vanes, baro, gps ...)
+    outputs:
+      tables: [imu_grade, vdm_error]
+      plots: [drift_vs_time, drift_vs_vdm_error, bars_per_grade]
+
+INS alone (``ins`` in ``architecture``) does not depend on ``vdm_error`` or ``r_scale`` and is
+run once per (scenario, seed, grade, wind, rate).
+"""
+
+from __future__ import annotations
+
+import itertools
+import json
+from pathlib import Path
+from typing import Annotated, Literal
+
+from pydantic import Field, field_validator
+
+from man_sim import ROOT
+from man_sim.config import Strict, read_yaml, validate
+from man_sim.errors import ConfigError
+from man_sim.study.pipeline import ARCHITECTURES, WINDS, RunKey, Settings
+
+STUDY_DIR = ROOT / "studies"
+TABLES = ("imu_grade", "vdm_error")
+PLOTS = ("drift_vs_time", "drift_vs_vdm_error", "bars_per_grade")
+
+NonNeg = Annotated[float, Field(ge=0)]
+
+
+class Grid(Strict):
+    """The sweep axes (every value a list; the grid is their Cartesian product)."""
+
+    architecture: list[str] = Field(default_factory=lambda: list(ARCHITECTURES), min_length=1)
+    imu_grade: list[str] = Field(default_factory=lambda: ["industrial"], min_length=1)
+    vdm_error: list[NonNeg] = Field(default_factory=lambda: [0.0], min_length=1)
+    wind: list[str] = Field(default_factory=lambda: ["scenario"], min_length=1)
+    rate_hz: list[Annotated[float, Field(gt=0)]] = Field(
+        default_factory=lambda: [100.0], min_length=1
+    )
+    r_scale: list[Annotated[float, Field(gt=0)]] = Field(
+        default_factory=lambda: [1.0], min_length=1
+    )
+
+    @field_validator("architecture")
+    @classmethod
+    def _arch(cls, v: list[str]) -> list[str]:
+        for a in v:
+            if a not in ARCHITECTURES:
+                raise ValueError(
+                    f"unknown architecture {a!r}; expected one of {', '.join(ARCHITECTURES)}"
+                )
+        return v
+
+    @field_validator("wind")
+    @classmethod
+    def _wind(cls, v: list[str]) -> list[str]:
+        for w in v:
+            if w not in WINDS:
+                raise ValueError(f"unknown wind {w!r}; expected one of {', '.join(WINDS)}")
+        return v
+
+
+class Vdm(Strict):
+    """VDM coefficient-error draw: ``mode`` all_plus | all_minus | random_sign; ``subset`` of
+    coefficient names (default all)."""
+
+    mode: Literal["all_plus", "all_minus", "random_sign"] = "random_sign"
+    subset: list[str] | None = None
+
+
+class Window(Strict):
+    """Evaluation window (s from the start of the sortie); None = outage/start and end."""
+
+    start_s: NonNeg | None = None
+    end_s: NonNeg | None = None
+
+
+class Outputs(Strict):
+    tables: list[Literal["imu_grade", "vdm_error"]] = Field(default_factory=lambda: list(TABLES))
+    plots: list[Literal["drift_vs_time", "drift_vs_vdm_error", "bars_per_grade"]] = Field(
+        default_factory=lambda: list(PLOTS)
+    )
+
+
+class Sigma(Strict):
+    """Merwe scaled sigma-point parameters (filterpy's names)."""
+
+    alpha: Annotated[float, Field(gt=0, le=1)] = 1e-3
+    beta: float = 2.0
+    kappa: float = 0.0
+
+
+class Study(Strict):
+    name: Annotated[str, Field(pattern=r"^[A-Za-z0-9_.-]+$")]
+    description: str = ""
+    scenarios: list[str] = Field(min_length=1)
+    seeds: Annotated[int, Field(ge=1, le=10000)] | list[Annotated[int, Field(ge=0)]] = 1
+    study_seed: Annotated[int, Field(ge=0)] = 0
+    grid: Grid = Grid()
+    vdm: Vdm = Vdm()
+    tuning: Literal["man-sim", "thesis"] = "man-sim"
+    sigma: Sigma = Sigma()
+    duration_s: Annotated[float, Field(gt=0, le=3600)] | None = None
+    window: Window = Window()
+    sensors: dict = Field(default_factory=dict)
+    outputs: Outputs = Outputs()
+
+    def seed_list(self) -> list[int]:
+        return list(range(self.seeds)) if isinstance(self.seeds, int) else list(self.seeds)
+
+    def settings(self) -> Settings:
+        return Settings(
+            study_seed=self.study_seed,
+            tuning=self.tuning,
+            vdm_mode=self.vdm.mode,
+            vdm_subset=tuple(self.vdm.subset) if self.vdm.subset else None,
+            duration_s=self.duration_s,
+            window=(self.window.start_s, self.window.end_s),
+            sensors_json=json.dumps(self.sensors, sort_keys=True),
+            sigma=(self.sigma.alpha, self.sigma.beta, self.sigma.kappa),
+        )
+
+    def keys(self) -> list[RunKey]:
+        """Every run of the grid, in a stable order (runs over one truth are consecutive)."""
+        g = self.grid
+        out: list[RunKey] = []
+        seen = set()
+        for sc, seed, wind, grade, rate in itertools.product(
+            self.scenarios, self.seed_list(), g.wind, g.imu_grade, g.rate_hz
+        ):
+            for arch in g.architecture:
+                errs = [0.0] if arch == "ins" else g.vdm_error
+                scales = [1.0] if arch == "ins" else g.r_scale
+                for err, rs in itertools.product(errs, scales):
+                    k = RunKey(sc, int(seed), arch, grade, float(err), wind, float(rate), float(rs))
+                    if k not in seen:
+                        seen.add(k)
+                        out.append(k)
+        return out
+
+    def axes(self) -> dict[str, list]:
+        """The axes with more than one value (how the report describes the grid)."""
+        d = {"scenario": self.scenarios, "seed": self.seed_list(), **self.grid.model_dump()}
+        return {k: v for k, v in d.items() if len(v) > 1}
+
+
+def find_study(path: str | Path) -> Path:
+    """A study file as given, else in ``studies/`` (with or without ``.yaml``)."""
+    p = Path(path)
+    for c in (p, STUDY_DIR / p, STUDY_DIR / f"{p}.yaml"):
+        if c.is_file():
+            return c
+    raise ConfigError(path, "", "no such study file (looked as given and in studies/)")
+
+
+def load_study(path: str | Path) -> tuple[Study, Path]:
+    """Read and validate a study file, including what pydantic cannot know: the IMU grades
+    exist, the scenarios exist and load, the VDM subset names coefficients, the sensor
+    overrides validate, ``rate_hz`` divides every scenario's log rate, and the window is
+    ordered."""
+    p = find_study(path)
+    data = read_yaml(p)
+    if data is None:
+        raise ConfigError(p, "", "empty file")
+    if not isinstance(data, dict):
+        raise ConfigError(p, "", "a study file must be a mapping of keys")
+    st = validate(Study, data, p)
+    from man_sim.sensors import load_grades
+    from man_sim.sensors.config import SensorConfig
+
+    grades = load_grades()
+    for i, g in enumerate(st.grid.imu_grade):
+        if g not in grades:
+            raise ConfigError(p, f"grid.imu_grade.{i}",
+                              f"unknown IMU grade {g!r}; expected one of {', '.join(grades)}")  # fmt: skip
+    SensorConfig.parse(st.sensors, str(p), "sensors")
+    from man_sim.flight.scenario import load_scenario
+
+    for i, s in enumerate(st.scenarios):
+        try:
+            sc, _ = load_scenario(s)
+        except ConfigError as err:
+            raise ConfigError(p, f"scenarios.{i}", f"scenario {s!r}: {err}") from None
+        for j, r in enumerate(st.grid.rate_hz):
+            ratio = sc.log_rate_hz / r
+            if abs(ratio - round(ratio)) > 1e-9 or ratio < 1:
+                raise ConfigError(p, f"grid.rate_hz.{j}",
+                                  f"{r:g} Hz does not divide scenario {s!r}'s log rate {sc.log_rate_hz} Hz")  # fmt: skip
+    if st.vdm.subset:
+        from man_sim.airframe import COEFF_NAMES
+
+        for i, n in enumerate(st.vdm.subset):
+            if n not in COEFF_NAMES:
+                raise ConfigError(p, f"vdm.subset.{i}", f"unknown coefficient {n!r}")
+    w = st.window
+    if w.start_s is not None and w.end_s is not None and not w.end_s > w.start_s:
+        raise ConfigError(p, "window.end_s", "must be greater than window.start_s")
+    return st, p
