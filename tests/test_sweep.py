@@ -1,0 +1,216 @@
+"""The sweep runner: bad study files, determinism across workers and backends, kill + resume,
+failing runs as rows."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from man_sim import ROOT
+from studies.sweep import main as sweep_main
+
+METRIC_COLS = ["vel_drift", "alt_drift", "hpos_drift", "att_err", "vel_drift_rms", "alt_drift_max",
+               "hpos_drift_rms", "att_err_max", "nees"]  # fmt: skip
+
+TINY = """\
+name: tiny
+scenarios: [racetrack]
+seeds: {seeds}
+study_seed: 7
+duration_s: {duration}
+grid:
+  architecture: [ins, baseline, airspeed_altimeter]
+  imu_grade: [automotive, tactical]
+  vdm_error: {errors}
+  wind: [calm]
+{extra}"""
+
+
+def _study(tmp_path: Path, name="tiny.yaml", seeds=1, duration=15, errors="[0, 10]", extra=""):
+    p = tmp_path / name
+    p.write_text(TINY.format(seeds=seeds, duration=duration, errors=errors, extra=extra))
+    return p
+
+
+def _metrics(out: Path) -> pd.DataFrame:
+    df = pd.read_parquet(out / "runs.parquet")
+    return df.set_index("run_id").sort_index()[["status"] + METRIC_COLS]
+
+
+# --------------------------------------------------------------------------- bad input
+
+
+BAD = {
+    "unknown axis": (
+        "grid:\n  architecture: [baseline]\n  speed: [1]\n",
+        "grid.speed",
+        "unknown key",
+    ),
+    "unknown grade": ("grid:\n  imu_grade: [military]\n", "grid.imu_grade.0", "unknown IMU grade"),
+    "unknown architecture": (
+        "grid:\n  architecture: [kalman]\n",
+        "grid.architecture",
+        "unknown architecture",
+    ),
+    "negative error": (
+        "grid:\n  vdm_error: [0, -5]\n",
+        "grid.vdm_error.1",
+        "greater than or equal to 0",
+    ),
+    "missing scenario": (None, "scenarios.0", "no such scenario"),
+    "malformed YAML": ("grid: [unclosed\n", "line", "malformed YAML"),
+    "wrong type": ("seeds: many\n", "seeds", ""),
+    "rate does not divide": ("grid:\n  rate_hz: [30]\n", "grid.rate_hz.0", "does not divide"),
+}
+
+
+@pytest.mark.parametrize("case", list(BAD))
+def test_bad_study_file(tmp_path, capsys, case):
+    body, key, msg = BAD[case]
+    p = tmp_path / "bad.yaml"
+    if body is None:
+        p.write_text("name: bad\nscenarios: [no_such_sortie]\n")
+    else:
+        p.write_text("name: bad\nscenarios: [racetrack]\n" + body)
+    out = tmp_path / "out"
+    rc = sweep_main([str(p), "--out", str(out), "-q"])
+    err = capsys.readouterr().err.strip()
+    assert rc == 2
+    assert err.count("\n") == 0 and err.startswith(f"error: {p}: ")
+    assert key in err and msg in err
+    assert not out.exists()
+
+
+def test_missing_study_file_and_dry_run(tmp_path, capsys):
+    assert sweep_main([str(tmp_path / "nope.yaml")]) == 2
+    assert "no such study file" in capsys.readouterr().err
+    p = _study(tmp_path)
+    out = tmp_path / "out"
+    assert sweep_main([str(p), "--dry-run", "--out", str(out)]) == 0
+    text = capsys.readouterr().out
+    assert "10 runs" in text and "estimated wall time" in text  # 2 grades x (1 + 2 x 2)
+    assert not out.exists()
+
+
+def test_study_files_shipped_validate():
+    from man_sim.study.spec import load_study
+
+    sizes = {}
+    for f in ("smoke", "imu_grades", "vdm_error", "architectures", "wind", "thesis"):
+        st, _ = load_study(f"{f}.yaml")
+        sizes[f] = len(st.keys())
+    assert sizes["thesis"] == 10 * 3 * (1 + 4 * 5)
+    assert sizes["smoke"] <= 30
+
+
+# --------------------------------------------------------------------------- determinism
+
+
+def test_same_numbers_jobs_1_2_and_dask(tmp_path):
+    distributed = pytest.importorskip("distributed")
+    p = _study(tmp_path)
+    outs = {}
+    for name, args in (("j1", ["--jobs", "1"]), ("j2", ["--jobs", "2"])):
+        outs[name] = tmp_path / name
+        assert sweep_main([str(p), "--out", str(outs[name]), "-q", *args]) == 0
+    cluster = distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                       host="127.0.0.1", dashboard_address=None)  # fmt: skip
+    try:
+        outs["dask"] = tmp_path / "dask"
+        rc = sweep_main([str(p), "--out", str(outs["dask"]), "-q", "--backend", "dask",
+                         "--scheduler", cluster.scheduler_address])  # fmt: skip
+        assert rc == 0
+    finally:
+        cluster.close()
+    ref = _metrics(outs["j1"])
+    assert len(ref) == 10 and (ref["status"] == "ok").all()
+    for name in ("j2", "dask"):
+        pd.testing.assert_frame_equal(_metrics(outs[name]), ref, check_exact=True)
+    man = json.loads((outs["dask"] / "manifest.json").read_text())
+    assert man["backend"] == "dask" and man["status"] == "finished" and man["runs_done"] == 10
+    for sub in ("tables", "plots"):
+        assert any((outs["j1"] / sub).iterdir())
+    assert (outs["j1"] / "report.md").is_file() and (outs["j1"] / "runs.csv").is_file()
+
+
+def test_changing_one_axis_keeps_other_streams(tmp_path):
+    """Adding an IMU grade to the grid changes no number of the runs already there."""
+    from man_sim.study.pipeline import RunKey, Settings, run_one
+
+    st = Settings(study_seed=7, duration_s=15)
+    a = run_one(RunKey("racetrack", 0, "airspeed_altimeter", "tactical", 10.0, "calm"), st).row
+    b = run_one(RunKey("racetrack", 0, "airspeed_altimeter", "automotive", 10.0, "calm"), st).row
+    c = run_one(RunKey("racetrack", 0, "airspeed_altimeter", "tactical", 10.0, "calm"), st).row
+    assert a["vel_drift"] == c["vel_drift"] and a["vel_drift"] != b["vel_drift"]
+    assert a["flight_seed"] == b["flight_seed"] and a["vdm_seed"] == b["vdm_seed"]
+
+
+# --------------------------------------------------------------------------- kill and resume
+
+
+def test_sigkill_then_resume(tmp_path):
+    p = _study(tmp_path, seeds=2, duration=30, errors="[0, 5, 10]")  # 2 x 2 x (1 + 2 x 3) = 28
+    ref = tmp_path / "ref"
+    assert sweep_main([str(p), "--out", str(ref), "-q", "--jobs", "2"]) == 0
+    out = tmp_path / "killed"
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    proc = subprocess.Popen([sys.executable, "-m", "studies.sweep", str(p), "--out", str(out),
+                             "-q", "--jobs", "1"], cwd=ROOT, env=env,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)  # fmt: skip
+    deadline = time.time() + 120
+    while time.time() < deadline:
+        n = len(list((out / "runs").glob("*.json"))) if (out / "runs").is_dir() else 0
+        if n >= 8:
+            break
+        time.sleep(0.02)
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    rows = {q.name: q.stat().st_mtime_ns for q in (out / "runs").glob("*.json")}
+    assert 8 <= len(rows) < 28, f"kill came at {len(rows)} of 28 runs"
+    assert not (out / "runs.parquet").exists()
+    assert sweep_main(["--resume", str(out), "-q", "--jobs", "2"]) == 0
+    after = {q.name: q.stat().st_mtime_ns for q in (out / "runs").glob("*.json")}
+    assert len(after) == 28
+    assert all(after[k] == v for k, v in rows.items()), "a finished run was recomputed"
+    pd.testing.assert_frame_equal(_metrics(out), _metrics(ref), check_exact=True)
+    for f in sorted((ref / "tables").iterdir()):
+        assert (out / "tables" / f.name).read_text() == f.read_text(), f.name
+    assert len(json.loads((out / "manifest.json").read_text())["resumes"]) == 1
+
+
+def test_resume_refuses_a_different_study(tmp_path, capsys):
+    p = _study(tmp_path, duration=10, errors="[0]")
+    out = tmp_path / "o"
+    assert sweep_main([str(p), "--out", str(out), "-q", "--jobs", "1"]) == 0
+    q = _study(tmp_path, name="other.yaml", duration=10, errors="[0, 5]")
+    assert sweep_main([str(q), "--resume", str(out), "-q"]) == 2
+    assert "differs" in capsys.readouterr().err
+    assert sweep_main(["--resume", str(tmp_path), "-q"]) == 2
+
+
+# --------------------------------------------------------------------------- failures are rows
+
+
+def test_failing_runs_are_rows(tmp_path):
+    from man_sim.study.pipeline import RunKey, Settings, run_one
+
+    bad = run_one(RunKey("racetrack", 0, "baseline", "no_such_grade"), Settings(duration_s=5)).row
+    assert bad["status"] == "error" and "no_such_grade" in bad["message"]
+    assert bad["vel_drift"] != bad["vel_drift"]  # NaN
+    # sigma points with kappa = -30: (n + λ) < 0, the first Cholesky fails -> diverged rows
+    p = _study(tmp_path, duration=5, errors="[0]", extra="sigma: {alpha: 1.0, kappa: -30}\n")
+    out = tmp_path / "o"
+    assert sweep_main([str(p), "--out", str(out), "-q", "--jobs", "1"]) == 0
+    runs = pd.read_parquet(out / "runs.parquet")
+    man = runs[runs.architecture != "ins"]
+    assert (man.status == "diverged").all() and man.message.str.contains("t = ").all()
+    assert (runs[runs.architecture == "ins"].status == "ok").all()
+    assert "diverged" in (out / "report.md").read_text()
