@@ -1,0 +1,247 @@
+"""Thesis-style sweep figures (PNG, 150 dpi), built on :func:`man_sim.study.tables.summary`.
+
+* ``drift_vs_time`` — |velocity error| (m/s) and |altitude error| (m) against time (s), one
+  line per architecture (mean over the ok runs, shaded ±1 std), INS alone included; one
+  figure per IMU grade, MAN at the reference VDM error (0 % or the smallest run);
+* ``drift_vs_vdm_error`` — final velocity and altitude drift against VDM error (%), one line
+  per architecture with ±1 std error bars, one panel column per IMU grade, INS alone dashed;
+* ``bars_per_grade`` — grouped bars (groups IMU grade, bars INS alone + architectures), mean
+  with std error bars, velocity and altitude panels; log y when the means span > 2 decades.
+
+A figure whose axis is missing from the data (no ``series``, a single VDM error, no ok run)
+is skipped: no file, no error. Axes that vary besides (``scenario, wind, rate_hz, r_scale``,
+see :func:`man_sim.study.tables.split_axes`) give one figure per combination.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Iterator, Sequence
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+
+from man_sim.study.tables import (  # noqa: E402
+    ARCH_LABEL,
+    ARCH_ORDER,
+    AXIS_LABEL,
+    at_reference,
+    axis_order,
+    combos,
+    key_str,
+    metric_info,
+    reference_vdm_error,
+    split_axes,
+    summary,
+)
+
+DPI = 150
+#: Series column plotted for each run-row metric.
+SERIES_OF = {"vel_drift": "vel_err", "alt_drift": "alt_err"}
+PANELS = ("vel_drift", "alt_drift")
+
+
+def arch_style(arch: str) -> dict:
+    """Matplotlib style of an architecture: INS alone black, the MAN ones tab10 colours."""
+    if arch == "ins":
+        return {"color": "black", "label": ARCH_LABEL["ins"]}
+    i = ARCH_ORDER.index(arch) - 1 if arch in ARCH_ORDER else 4 + sum(map(ord, arch)) % 6
+    return {"color": f"C{i % 10}", "label": ARCH_LABEL.get(arch, arch)}
+
+
+def _groups(runs: pd.DataFrame, by: Sequence[str]) -> Iterator[tuple[str, str, pd.DataFrame]]:
+    """(file suffix, title suffix, rows) per combination of the ``by`` axes."""
+    for k in combos(runs, by):
+        sub = runs
+        for a, v in zip(by, k, strict=True):
+            sub = sub[sub[a] == v]
+        words = [key_str(a, v) for a, v in zip(by, k, strict=True)]
+        raw = [f"{v:g}" if isinstance(v, float) else str(v) for v in k]
+        slug = "".join("_" + re.sub(r"[^A-Za-z0-9.+-]+", "-", w) for w in raw)
+        title = "".join(
+            f", {AXIS_LABEL.get(a, a).lower()} {w}" for a, w in zip(by, words, strict=True)
+        )
+        yield slug, title, sub
+
+
+def _ok(runs: pd.DataFrame) -> pd.DataFrame:
+    return runs[runs["status"] == "ok"]
+
+
+def _ref_txt(runs: pd.DataFrame) -> str:
+    ref = reference_vdm_error(runs)
+    return "" if ref is None else f", MAN at VDM error {ref:g} %"
+
+
+def _maybe_log(ax, values: np.ndarray) -> None:
+    """Log y when the positive finite ``values`` span more than two decades."""
+    v = np.asarray(values, dtype=float)
+    v = v[np.isfinite(v) & (v > 0)]
+    if v.size and v.max() / v.min() > 100.0:
+        ax.set_yscale("log")
+
+
+def _save(fig, path: Path) -> Path:
+    fig.tight_layout()
+    fig.savefig(path, dpi=DPI)
+    plt.close(fig)
+    return path
+
+
+def drift_vs_time(
+    runs: pd.DataFrame, series: pd.DataFrame | None, outdir: Path, by: Sequence[str]
+) -> list[Path]:
+    """``drift_vs_time_{grade}[_{by…}].png``: mean ±1 std error vs time per architecture."""
+    need = {"run_id", "t", *SERIES_OF.values()}
+    if series is None or series.empty or not need <= set(series.columns):
+        return []
+    sel, ref = _ok(at_reference(runs)), _ref_txt(runs)
+    keys = ["run_id", "architecture", "imu_grade", *by]
+    df = series.merge(sel[keys], on="run_id", how="inner")
+    paths = []
+    for slug, title, sub in _groups(df, by):
+        for g in axis_order(sub, "imu_grade"):
+            dg = sub[sub["imu_grade"] == g]
+            fig, axs = plt.subplots(1, 2, figsize=(12, 4.5))
+            for ax, m in zip(axs, PANELS, strict=True):
+                col = SERIES_OF[m]
+                for a in axis_order(dg, "architecture"):
+                    d = dg[dg["architecture"] == a]
+                    st = d.assign(e=d[col].abs()).groupby("t")["e"].agg(["mean", "std"])
+                    sty = arch_style(a)
+                    n = d["run_id"].nunique()
+                    ax.plot(
+                        st.index,
+                        st["mean"],
+                        lw=1.4,
+                        label=f"{sty['label']} (n={n})",
+                        c=sty["color"],
+                    )
+                    ax.fill_between(
+                        st.index,
+                        st["mean"] - st["std"].fillna(0),
+                        st["mean"] + st["std"].fillna(0),
+                        color=sty["color"],
+                        alpha=0.2,
+                        lw=0,
+                    )
+                desc, unit = metric_info(m)
+                ax.set(xlabel="time (s)", ylabel=f"|{desc.split()[0].lower()} error| ({unit})")
+                ax.set_title(f"{desc.split()[0]} error")
+                ax.set_ylim(bottom=0)
+                ax.grid(alpha=0.3)
+                ax.legend(fontsize=8)
+            fig.suptitle(f"{key_str('imu_grade', g)} IMU: error vs time, mean ± 1 std{ref}{title}")
+            paths.append(_save(fig, Path(outdir) / f"drift_vs_time_{g}{slug}.png"))
+    return paths
+
+
+def drift_vs_vdm_error(runs: pd.DataFrame, outdir: Path, by: Sequence[str]) -> list[Path]:
+    """``drift_vs_vdm_error[_{by…}].png``: final drift vs VDM error; skipped below 2 errors."""
+    ok = _ok(runs)
+    man = ok[ok["architecture"] != "ins"]
+    if man["vdm_error"].nunique() < 2:
+        return []
+    paths = []
+    for slug, title, sub in _groups(ok, by):
+        grades = axis_order(sub, "imu_grade")
+        if not grades:
+            continue
+        fig, axs = plt.subplots(
+            2, len(grades), figsize=(4.5 * len(grades), 7.5), squeeze=False, sharex=True
+        )
+        for j, g in enumerate(grades):
+            dg = sub[sub["imu_grade"] == g]
+            for i, m in enumerate(PANELS):
+                ax, allv = axs[i, j], []
+                dm = dg[dg["architecture"] != "ins"]
+                s = summary(dm, m, "architecture", "vdm_error") if not dm.empty else None
+                for a in axis_order(dm, "architecture"):
+                    r = s.loc[a]
+                    sty = arch_style(a)
+                    ax.errorbar(
+                        r.index, r["mean"], yerr=r["std"], marker="o", ms=4, capsize=3, **sty
+                    )
+                    allv += list(r["mean"])
+                di = dg.loc[dg["architecture"] == "ins", m].dropna()
+                if not di.empty:
+                    ax.axhline(di.mean(), color="black", ls="--", label=f"INS alone (n={di.size})")
+                    allv.append(di.mean())
+                _maybe_log(ax, np.array(allv))
+                desc, unit = metric_info(m)
+                ax.set(xlabel="VDM coefficient error (%)", ylabel=f"{desc.lower()} ({unit})")
+                ax.set_title(f"{key_str('imu_grade', g)} IMU: {desc.lower()}")
+                ax.grid(alpha=0.3)
+                if i == j == 0:
+                    ax.legend(fontsize=7)
+        fig.suptitle(f"Final drift vs VDM error, mean ± 1 std over the ok runs{title}")
+        paths.append(_save(fig, Path(outdir) / f"drift_vs_vdm_error{slug}.png"))
+    return paths
+
+
+def bars_per_grade(runs: pd.DataFrame, outdir: Path, by: Sequence[str]) -> list[Path]:
+    """``bars_per_grade[_{by…}].png``: grouped bars of final drift per IMU grade; no ok run -> none."""
+    sel, ref = _ok(at_reference(runs)), _ref_txt(runs)
+    paths = []
+    for slug, title, sub in _groups(sel, by):
+        if sub.empty:
+            continue
+        grades, archs = axis_order(sub, "imu_grade"), axis_order(sub, "architecture")
+        fig, axs = plt.subplots(1, 2, figsize=(max(8.0, 2.2 * len(grades) * 2), 4.8))
+        w = 0.8 / len(archs)
+        x = np.arange(len(grades))
+        for ax, m in zip(axs, PANELS, strict=True):
+            s = summary(sub, m, "architecture", "imu_grade")
+            means = []
+            for i, a in enumerate(archs):
+                r = s.loc[a].reindex(grades)
+                mu, sd = r["mean"].to_numpy(), r["std"].fillna(0).to_numpy()
+                lo = np.minimum(sd, 0.95 * np.where(mu > 0, mu, 0))  # keep bars on a log axis
+                ax.bar(
+                    x + (i - (len(archs) - 1) / 2) * w,
+                    mu,
+                    w,
+                    yerr=[lo, sd],
+                    capsize=2,
+                    **arch_style(a),
+                )
+                means += list(mu)
+            _maybe_log(ax, np.array(means))
+            desc, unit = metric_info(m)
+            ax.set_xticks(x, grades)
+            ax.set(xlabel="IMU grade", ylabel=f"{desc.lower()} ({unit})", title=desc)
+            ax.grid(alpha=0.3, axis="y")
+            ax.legend(fontsize=7)
+        fig.suptitle(f"Final drift per IMU grade, mean ± 1 std{ref}{title}")
+        paths.append(_save(fig, Path(outdir) / f"bars_per_grade{slug}.png"))
+    return paths
+
+
+def write_plots(
+    runs: pd.DataFrame,
+    series: pd.DataFrame | None,
+    outdir: Path,
+    which: Sequence[str] = ("drift_vs_time", "drift_vs_vdm_error", "bars_per_grade"),
+    *,
+    by: Sequence[str] | None = None,
+) -> list[Path]:
+    """Write the figures named in ``which`` into ``outdir``; return the PNG paths written."""
+    outdir = Path(outdir)
+    outdir.mkdir(parents=True, exist_ok=True)
+    by = split_axes(runs) if by is None else list(by)
+    make = {
+        "drift_vs_time": lambda: drift_vs_time(runs, series, outdir, by),
+        "drift_vs_vdm_error": lambda: drift_vs_vdm_error(runs, outdir, by),
+        "bars_per_grade": lambda: bars_per_grade(runs, outdir, by),
+    }
+    paths: list[Path] = []
+    for w in which:
+        if w not in make:
+            raise ValueError(f"unknown plot {w!r}; choose from {sorted(make)}")
+        paths += make[w]()
+    return paths

@@ -1,0 +1,400 @@
+"""Thesis-style drift tables of a sweep: INS alone against the MAN architectures.
+
+Input is the tidy run frame of DESIGN.md "Run row" (one row per run). :func:`summary` is the
+one statistic everything else (tables, plots, report) builds on: mean, sample std (ddof 1),
+number of ok runs ``n`` and of all runs ``n_total`` of a metric per group, over ``status ==
+"ok"`` rows with a finite metric. :func:`write_tables` renders two layouts, each as Markdown,
+LaTeX booktabs (a ``table`` environment ready for ``\\input{}``) and long CSV:
+
+* ``imu_grade`` — rows IMU grade, columns INS alone then the MAN architectures, at the
+  reference VDM error (0 %, or the smallest one run; the caption says which);
+* ``vdm_error`` — rows VDM coefficient error (%) within each IMU grade, columns the
+  architectures, INS alone repeated as the (error-independent) reference.
+
+Axes that vary in the sweep besides those (``scenario``, ``wind``, ``rate_hz``, ``r_scale``)
+become leading columns, so nothing unlike is pooled; pass ``by=()`` to pool them instead.
+Drift = absolute error at the end of the evaluation window (m/s, m, m, deg).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+#: Architectures in column order; ``ins`` is INS alone.
+ARCH_ORDER: tuple[str, ...] = ("ins", "baseline", "airspeed", "altimeter", "airspeed_altimeter")
+ARCH_LABEL: dict[str, str] = {
+    "ins": "INS alone",
+    "baseline": "MAN baseline",
+    "airspeed": "MAN + airspeed",
+    "altimeter": "MAN + altimeter",
+    "airspeed_altimeter": "MAN + airspeed + altimeter",
+}
+#: IMU grades from worst to best; others follow alphabetically.
+GRADE_ORDER: tuple[str, ...] = ("consumer", "automotive", "industrial", "tactical", "navigation")
+WIND_ORDER: tuple[str, ...] = ("calm", "light", "moderate", "severe")
+#: Sweep axes besides grade/architecture/VDM error that must not be pooled when they vary.
+SPLIT_AXES: tuple[str, ...] = ("scenario", "wind", "rate_hz", "r_scale")
+AXIS_LABEL: dict[str, str] = {
+    "scenario": "Scenario",
+    "wind": "Wind",
+    "rate_hz": "Rate (Hz)",
+    "r_scale": "R scale",
+    "imu_grade": "IMU grade",
+    "architecture": "Architecture",
+    "seed": "Seed",
+    "vdm_error": "VDM error (%)",
+}
+#: Metric name -> (description, unit); ``*_rms`` / ``*_max`` variants are derived.
+METRIC_INFO: dict[str, tuple[str, str]] = {
+    "vel_drift": ("Velocity drift", "m/s"),
+    "alt_drift": ("Altitude drift", "m"),
+    "hpos_drift": ("Horizontal position drift", "m"),
+    "att_err": ("Attitude error", "deg"),
+}
+NOTE_N = (
+    "(n/N): only n of the N runs of that cell ended ok (the rest diverged, crashed or "
+    "errored); the statistics are over the n ok runs."
+)
+
+
+def metric_info(metric: str) -> tuple[str, str]:
+    """(description, unit) of ``metric``, e.g. ``vel_drift_rms`` -> ("Velocity drift (RMS)", "m/s")."""
+    for suffix, word in (("_rms", "RMS"), ("_max", "max")):
+        if metric.endswith(suffix) and metric[: -len(suffix)] in METRIC_INFO:
+            desc, unit = METRIC_INFO[metric[: -len(suffix)]]
+            return f"{desc} ({word})", unit
+    return METRIC_INFO.get(metric, (metric, ""))
+
+
+def ordered(values: Iterable, order: Sequence = ()) -> list:
+    """Distinct non-NaN ``values``: those in ``order`` first (in that order), then the rest sorted."""
+    vals = list(dict.fromkeys(v for v in values if not (isinstance(v, float) and math.isnan(v))))
+    head = [o for o in order if o in vals]
+    return head + sorted((v for v in vals if v not in head), key=lambda v: (str(type(v)), v))
+
+
+def axis_order(runs: pd.DataFrame, axis: str) -> list:
+    """Display order of the values of ``axis`` present in ``runs``."""
+    order = {"architecture": ARCH_ORDER, "imu_grade": GRADE_ORDER, "wind": WIND_ORDER}
+    return ordered(runs[axis], order.get(axis, ()))
+
+
+def split_axes(runs: pd.DataFrame, candidates: Sequence[str] = SPLIT_AXES) -> list[str]:
+    """The axes of ``candidates`` present in ``runs`` with more than one value."""
+    return [a for a in candidates if a in runs and runs[a].nunique(dropna=True) > 1]
+
+
+def reference_vdm_error(runs: pd.DataFrame) -> float | None:
+    """The VDM error (%) of the headline MAN numbers: 0 if run, else the smallest; None if no MAN rows."""
+    errs = runs.loc[runs["architecture"] != "ins", "vdm_error"].dropna()
+    return None if errs.empty else float(errs.min())
+
+
+def at_reference(runs: pd.DataFrame, ref: float | None = None) -> pd.DataFrame:
+    """INS-alone rows plus the MAN rows at VDM error ``ref`` (default :func:`reference_vdm_error`)."""
+    ref = reference_vdm_error(runs) if ref is None else ref
+    ins = runs["architecture"] == "ins"
+    return runs[ins | (runs["vdm_error"] == ref)]
+
+
+def _keys(x: str | Sequence[str]) -> list[str]:
+    return [x] if isinstance(x, str) else list(x)
+
+
+def summary(
+    runs: pd.DataFrame, metric: str, index: str | Sequence[str], columns: str | Sequence[str]
+) -> pd.DataFrame:
+    """Statistics of ``metric`` per group of ``index`` + ``columns`` (NaN keys kept as groups).
+
+    Returns a frame indexed by those keys (a MultiIndex when more than one) with ``mean`` and
+    ``std`` (sample, ddof 1; NaN below 2 runs) over the ok runs with a finite metric, in the
+    metric's unit, ``n`` (number of those runs) and ``n_total`` (all runs of the group).
+    """
+    keys = _keys(index) + _keys(columns)
+    v = runs[metric].astype(float)
+    v = v.where(runs["status"].eq("ok") & np.isfinite(v))
+    g = v.groupby([runs[k] for k in keys], dropna=False, sort=True)
+    out = pd.DataFrame({"mean": g.mean(), "std": g.std(), "n": g.count(), "n_total": g.size()})
+    return out.astype({"n": int, "n_total": int})
+
+
+def _fmt(x: float, dec: int | None) -> str:
+    return f"{x:.{dec}f}" if dec is not None else f"{x:.2e}"
+
+
+def fmt_cell(mean: float, std: float, n: int, n_total: int, pm: str = "±", sig: int = 3) -> str:
+    """``"1.23 ± 0.10"``, plus ``" (n/N)"`` when runs failed; ``"–"`` without ok runs.
+
+    ``sig`` significant digits of the larger of |mean| and std, the std to the same decimals;
+    scientific notation outside [1e-3, 1e6).
+    """
+    mark = f" ({n}/{n_total})" if n < n_total else ""
+    if n == 0 or not np.isfinite(mean):
+        return "–" + mark
+    ref = max(abs(mean), std if np.isfinite(std) else 0.0)
+    if ref == 0.0:
+        dec: int | None = sig - 1
+    elif 1e-3 <= ref < 1e6:
+        dec = max(0, sig - 1 - math.floor(math.log10(ref)))
+    else:
+        dec = None
+    s = _fmt(mean, dec)
+    if np.isfinite(std):
+        s += f" {pm} {_fmt(std, dec)}"
+    return s + mark
+
+
+@dataclass
+class Table:
+    """One rendered table: leading key columns, value columns, rows of cells, caption and note."""
+
+    name: str
+    caption: str
+    lead: list[str]  # raw axis names of the leading columns
+    cols: list[str]  # architectures
+    rows: list[tuple[tuple, list[tuple]]] = field(default_factory=list)  # (keys, [stats...])
+    note: str = ""
+    extra: dict = field(default_factory=dict)  # extra constant CSV columns
+
+
+def _stats(s: pd.DataFrame, key: tuple) -> tuple:
+    if key in s.index:
+        r = s.loc[key]
+        return float(r["mean"]), float(r["std"]), int(r["n"]), int(r["n_total"])
+    return math.nan, math.nan, 0, 0
+
+
+def _pooled(runs: pd.DataFrame, by: Sequence[str]) -> str:
+    """Caption fragment: the statistic, the seeds and the pooled (not split) axes that vary."""
+    n = runs["seed"].nunique() if "seed" in runs else 0
+    txt = "mean of 1 seed" if n == 1 else f"mean ± std over {n} seeds" if n else "mean ± std"
+    for a in SPLIT_AXES:
+        if a in runs and a not in by and runs[a].nunique() > 1:
+            txt += f", pooled over {runs[a].nunique()} {AXIS_LABEL[a].lower()} values"
+    return txt
+
+
+def _split(by: Sequence[str]) -> str:
+    return (
+        "; rows also split by " + ", ".join(AXIS_LABEL.get(a, a).lower() for a in by) if by else ""
+    )
+
+
+def _note(runs: pd.DataFrame) -> str:
+    bad = runs.loc[runs["status"] != "ok", "status"].value_counts()
+    if bad.empty:
+        return ""
+    return NOTE_N + " Not ok: " + ", ".join(f"{v} {k}" for k, v in bad.items()) + "."
+
+
+def combos(runs: pd.DataFrame, axes: Sequence[str]) -> list[tuple]:
+    """Key tuples of ``axes`` present in ``runs``, in display order."""
+    if not axes:
+        return [()]
+    present = set(map(tuple, runs[list(axes)].drop_duplicates().itertuples(index=False)))
+    out: list[tuple] = [()]
+    for a in axes:
+        out = [c + (v,) for c in out for v in axis_order(runs, a)]
+    return [c for c in out if c in present]
+
+
+def grade_table(runs: pd.DataFrame, metric: str, by: Sequence[str]) -> Table:
+    """Rows (by…, IMU grade), columns INS alone + architectures at the reference VDM error."""
+    ref = reference_vdm_error(runs)
+    sel = at_reference(runs, ref)
+    lead = [*by, "imu_grade"]
+    s = summary(sel, metric, lead, "architecture")
+    cols = axis_order(sel, "architecture")
+    desc, unit = metric_info(metric)
+    where = (
+        ""
+        if ref is None
+        else f" MAN columns at VDM error {ref:g} %"
+        + ("." if ref == 0 else " (the smallest run; no 0 % runs).")
+    )
+    cap = (
+        f"{desc} ({unit}) at the end of the evaluation window by IMU grade and architecture: "
+        f"{_pooled(sel, by)}{_split(by)}.{where}"
+    )
+    t = Table(f"imu_grade_{metric}", cap, lead, cols, note=_note(sel), extra={"vdm_error_ref": ref})
+    for k in combos(sel, lead):
+        t.rows.append((k, [_stats(s, (*k, a)) for a in cols]))
+    return t
+
+
+def vdm_table(runs: pd.DataFrame, metric: str, by: Sequence[str]) -> Table | None:
+    """Rows (by…, IMU grade, VDM error), columns architectures with INS alone repeated; None without MAN rows."""
+    man = runs[runs["architecture"] != "ins"]
+    if man.empty:
+        return None
+    ins = runs[runs["architecture"] == "ins"]
+    lead = [*by, "imu_grade", "vdm_error"]
+    s = summary(man, metric, lead, "architecture")
+    si = summary(ins, metric, lead[:-1], "architecture") if not ins.empty else None
+    cols = axis_order(runs, "architecture")
+    desc, unit = metric_info(metric)
+    cap = (
+        f"{desc} ({unit}) at the end of the evaluation window against the VDM coefficient error, "
+        f"per IMU grade: {_pooled(runs, by)}{_split(by)}. INS alone does not use the VDM and is "
+        "repeated as the reference."
+    )
+    t = Table(f"vdm_error_{metric}", cap, lead, cols, note=_note(runs))
+    for k in combos(man, lead):
+        cells = [
+            _stats(si, (*k[:-1], a)) if a == "ins" and si is not None else _stats(s, (*k, a))
+            for a in cols
+        ]
+        t.rows.append((k, cells))
+    return t
+
+
+# --- rendering -------------------------------------------------------------------------------
+
+_TEX_ESC = {c: "\\" + c for c in "&%$#_{}"} | {"~": r"\textasciitilde{}", "^": r"\^{}"}
+_TEX_ESC["\\"] = r"\textbackslash{}"
+_TEX_UNI = {"±": r"$\pm$", "–": "--", "—": "---", "≥": r"$\geq$", "≤": r"$\leq$", "×": r"$\times$"}
+#: LaTeX column heads (raw LaTeX) under the spanning "MAN" head.
+_TEX_HEAD = {
+    "ins": r"\shortstack{INS\\alone}",
+    "baseline": "Baseline",
+    "airspeed": "+ airspeed",
+    "altimeter": "+ altimeter",
+    "airspeed_altimeter": r"\shortstack{+ airspeed\\+ altimeter}",
+}
+#: Shrinks the tabular (held in box 0) to the line width if it is wider and graphicx is loaded.
+_TEX_FIT = (
+    r"\ifdefined\resizebox\ifdim\wd0>\linewidth\resizebox{\linewidth}{!}{\box0}"
+    r"\else\leavevmode\box0\fi\else\leavevmode\box0\fi"
+)
+
+
+def tex_escape(s: str) -> str:
+    """``s`` with LaTeX specials escaped and ±, dashes etc. as LaTeX (safe for pdflatex)."""
+    return "".join(_TEX_UNI.get(c) or _TEX_ESC.get(c) or c for c in str(s))
+
+
+def key_str(axis: str, v) -> str:
+    """Display string of an axis value: numbers as ``%g``, grade and wind capitalised."""
+    if isinstance(v, (float, np.floating)):
+        return f"{v:g}"
+    s = str(v)
+    return s[:1].upper() + s[1:] if axis in ("imu_grade", "wind") else s
+
+
+def _lead_cells(t: Table) -> list[list[str]]:
+    """Leading key strings per row, blank where equal to the row above (block style)."""
+    out, prev = [], None
+    for k, _ in t.rows:
+        out.append(
+            [
+                "" if prev is not None and prev[: i + 1] == k[: i + 1] else key_str(a, k[i])
+                for i, a in enumerate(t.lead)
+            ]
+        )
+        prev = k
+    return out
+
+
+def to_markdown(t: Table) -> str:
+    """The table as GitHub Markdown: a bold caption line, the table, the note in italics."""
+    head = [AXIS_LABEL.get(a, a) for a in t.lead] + [ARCH_LABEL.get(a, a) for a in t.cols]
+    lines = [f"**Table: {t.caption}**", "", "| " + " | ".join(head) + " |"]
+    lines.append("|" + "---|" * len(t.lead) + "---:|" * len(t.cols))
+    for lead, (_, cells) in zip(_lead_cells(t), t.rows, strict=True):
+        lines.append("| " + " | ".join(lead + [fmt_cell(*c) for c in cells]) + " |")
+    if t.note:
+        lines += ["", f"*{t.note}*"]
+    return "\n".join(lines) + "\n"
+
+
+def to_latex(t: Table) -> str:
+    """The table as a LaTeX ``table`` float with booktabs rules, caption and ``tab:`` label."""
+    nl, nc = len(t.lead), len(t.cols)
+    man = [i for i, a in enumerate(t.cols) if a != "ins"]
+    spec = "".join("c" if a in ("vdm_error", "rate_hz", "r_scale") else "l" for a in t.lead)
+    out = [
+        "% generated by man_sim.study.tables; needs \\usepackage{booktabs}; with graphicx",
+        "% loaded, a table wider than the line is shrunk to \\linewidth",
+        r"\begin{table}[htbp]",
+        r"\centering",
+        r"\small",
+        r"\setlength{\tabcolsep}{4pt}",
+        rf"\caption{{{tex_escape(t.caption)}}}",
+        rf"\label{{tab:{t.name.replace('_', '-')}}}",
+        r"\setbox0=\hbox{%",
+        rf"\begin{{tabular}}{{{spec}{'c' * nc}}}",
+        r"\toprule",
+    ]
+    if man:
+        a, b = nl + man[0] + 1, nl + man[-1] + 1
+        out.append(" & " * (a - 1) + rf"\multicolumn{{{b - a + 1}}}{{c}}{{MAN}} \\")
+        out.append(rf"\cmidrule(lr){{{a}-{b}}}")
+    head = [tex_escape(AXIS_LABEL.get(a, a)) for a in t.lead]
+    head += [
+        _TEX_HEAD[a] if man and a in _TEX_HEAD else tex_escape(ARCH_LABEL.get(a, a)) for a in t.cols
+    ]
+    out += [" & ".join(head) + r" \\", r"\midrule"]
+    prev = None
+    for lead, (k, cells) in zip(_lead_cells(t), t.rows, strict=True):
+        if prev is not None and nl > 1 and prev[:-1] != k[:-1]:
+            i = next(i for i in range(nl) if prev[i] != k[i])
+            out.append(r"\midrule" if i == 0 else rf"\cmidrule(l){{{i + 1}-{nl + nc}}}")
+        out.append(" & ".join(tex_escape(s) for s in lead + [fmt_cell(*c) for c in cells]) + r" \\")
+        prev = k
+    out += [r"\bottomrule", r"\end{tabular}}%", _TEX_FIT]
+    if t.note:
+        out += [r"\par\smallskip", rf"\parbox{{\linewidth}}{{\footnotesize {tex_escape(t.note)}}}"]
+    return "\n".join(out + [r"\end{table}"]) + "\n"
+
+
+def to_frame(t: Table) -> pd.DataFrame:
+    """The table in long form: lead axes, ``architecture``, ``mean, std, n, n_total`` (+ extras)."""
+    recs = [
+        dict(zip(t.lead, k, strict=True))
+        | {"architecture": a, "mean": m, "std": s, "n": n, "n_total": nt}
+        for k, cells in t.rows
+        for a, (m, s, n, nt) in zip(t.cols, cells, strict=True)
+    ]
+    cols = [*t.lead, "architecture", "mean", "std", "n", "n_total"]
+    return pd.DataFrame.from_records(recs, columns=cols).assign(**t.extra)
+
+
+def write_tables(
+    runs: pd.DataFrame,
+    outdir: Path,
+    which: Sequence[str] = ("imu_grade", "vdm_error"),
+    metrics: Sequence[str] = ("vel_drift", "alt_drift"),
+    *,
+    by: Sequence[str] | None = None,
+) -> list[Path]:
+    """Write ``{which}_{metric}.md/.tex/.csv`` into ``outdir``; return the paths written.
+
+    ``by``: axes kept apart as leading columns (default :func:`split_axes`, the varying ones of
+    ``scenario, wind, rate_hz, r_scale``). A ``vdm_error`` table needs MAN rows, else it is skipped.
+    """
+    outdir = Path(outdir)
+    outdir.mkdir(parents=True, exist_ok=True)
+    by = split_axes(runs) if by is None else list(by)
+    build = {"imu_grade": grade_table, "vdm_error": vdm_table}
+    paths: list[Path] = []
+    for w in which:
+        if w not in build:
+            raise ValueError(f"unknown table {w!r}; choose from {sorted(build)}")
+        for m in metrics:
+            t = build[w](runs, m, by)
+            if t is None:
+                continue
+            for ext, text in (("md", to_markdown(t)), ("tex", to_latex(t))):
+                p = outdir / f"{t.name}.{ext}"
+                p.write_text(text, encoding="utf-8")
+                paths.append(p)
+            p = outdir / f"{t.name}.csv"
+            to_frame(t).to_csv(p, index=False)
+            paths.append(p)
+    return paths
