@@ -1,0 +1,68 @@
+"""Sweep throughput: a stated fraction of ``studies/thesis.yaml`` on 1 and 2 workers.
+
+Run: ``python benchmarks/sweep.py [--seeds K]`` (default K = 1 of the grid's 10 seeds, i.e.
+10 % of the runs). The truths are flown first (and cached), so both timings measure the same
+filter work; the flights' cost is reported separately. Prints runs per second, the 1 → 2
+worker speed-up and the projected wall time of the full thesis grid on 2 workers, beside the
+issue's targets (full grid ≤ 5 min, speed-up ≥ 1.8×).
+"""
+
+from __future__ import annotations
+
+import argparse
+import tempfile
+import time
+from pathlib import Path
+
+import yaml
+
+from man_sim.study.runner import sweep
+from man_sim.study.spec import find_study, load_study
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--seeds", type=int, default=1, help="seeds of the thesis grid to run (of 10)")
+    ap.add_argument("--jobs", type=int, nargs="+", default=[1, 2])
+    a = ap.parse_args()
+    full, _ = load_study("thesis.yaml")
+    raw = yaml.safe_load(find_study("thesis.yaml").read_text())
+    raw["seeds"] = list(range(a.seeds))
+    tmp = Path(tempfile.mkdtemp(prefix="bench_sweep_"))
+    part = tmp / "thesis_part.yaml"
+    part.write_text(yaml.safe_dump(raw))
+    st, _ = load_study(part)
+    n_full, n_part = len(full.keys()), len(st.keys())
+    print(f"thesis grid: {n_full} runs; benchmark fraction: {n_part} runs ({n_part / n_full:.0%}),"
+          f" seeds {raw['seeds']}")  # fmt: skip
+    # fly (or load) the truths once, timed on its own
+    t0 = time.perf_counter()
+    fly_study = dict(raw, grid=dict(raw["grid"], architecture=["ins"], imu_grade=["tactical"]))
+    (tmp / "fly.yaml").write_text(yaml.safe_dump(fly_study))
+    fs, fp = load_study(tmp / "fly.yaml")
+    sweep(fs, fp, tmp / "fly", jobs=max(a.jobs), verbose=0)
+    fly_s = time.perf_counter() - t0
+    rate = {}
+    for j in a.jobs:
+        t0 = time.perf_counter()
+        sweep(st, part, tmp / f"j{j}", jobs=j, verbose=0)
+        wall = time.perf_counter() - t0
+        rate[j] = n_part / wall
+        print(
+            f"jobs {j}: {wall:6.1f} s  {rate[j]:5.2f} runs/s  ({wall / n_part * j * 1e3:.0f} ms per run per worker)"
+        )
+    j1, jmax = min(a.jobs), max(a.jobs)
+    if j1 != jmax:
+        print(f"speed-up {j1} -> {jmax} workers: {rate[jmax] / rate[j1]:.2f}x   (target >= 1.8x)")
+    flights_full = fly_s * len(full.seed_list()) / max(1, len(raw["seeds"]))
+    proj = n_full / rate[jmax] + flights_full
+    print(
+        f"flights for this fraction: {fly_s:.1f} s (includes cache hits; full grid ~{flights_full:.0f} s)"
+    )
+    print(
+        f"projected full thesis grid on {jmax} workers: {proj:.0f} s = {proj / 60:.1f} min   (target <= 5 min)"
+    )
+
+
+if __name__ == "__main__":
+    main()
