@@ -29,7 +29,7 @@ import functools
 import math
 import time
 import traceback
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -44,9 +44,15 @@ ARCHITECTURES: tuple[str, ...] = ("ins", "baseline", "airspeed", "altimeter", "a
 WINDS: tuple[str, ...] = ("scenario", "calm", "light", "moderate", "severe")
 #: The 9 navigation states compared with the truth.
 NAV9: list[str] = ["lat", "lon", "h", "vn", "ve", "vd", "roll", "pitch", "yaw"]
-#: Default initial covariance of the MAN filter (variances: rad², m², (m/s)², rad², (rad/s)²):
-#: lat/lon 0.6 m, h 1 m, velocity 0.1 m/s, attitude and rates 1e-3.
-P0_DEFAULT = np.array([1e-14, 1e-14, 1.0] + [0.01] * 3 + [1e-6] * 3 + [1e-6] * 3)
+#: Initial covariance of the MAN filter when it starts from the truth (GPS denied from t = 0):
+#: the start is exact, so small — lat/lon 1e-14 rad² (σ ≈ 0.64 m), h 0.1 m,
+#: velocity 0.01 m/s, attitude 1e-3 rad, rates 1e-3 rad/s (variances: rad², m², (m/s)², rad²,
+#: (rad/s)²). A loose velocity σ (0.1 m/s) lets the very precise VDM pseudo-measurement
+#: (R from σ_F·dt) drag the velocity by ~3 m/s in the first 0.1 s of an ideal-IMU run while the
+#: autopilot's first aileron step is in the interval; measured max 3.0 vs 0.66 m/s.
+P0_TRUTH = np.array([1e-14, 1e-14, 1e-2] + [1e-4] * 3 + [1e-6] * 3 + [1e-6] * 3)
+#: Floor of the initial variances taken from the GPS/INS solution.
+P0_FLOOR = np.array([1e-16, 1e-16, 1e-4] + [1e-6] * 3 + [1e-8] * 3 + [1e-6] * 3)
 
 
 @dataclass(frozen=True)
@@ -243,6 +249,7 @@ class Start:
     bias_accel: np.ndarray
     bias_gyro: np.ndarray
     source: str  # "truth" | "gps/ins"
+    P0: np.ndarray = field(default_factory=lambda: P0_TRUTH.copy())
     gpsins: object | None = None
 
 
@@ -268,7 +275,23 @@ def start_state(sc, inp: NavInputs, log, grade_name: str, sensors_cfg: dict) -> 
     if res.status != "ok":
         raise RuntimeError(f"GPS/INS before the outage: {res.message}")
     return Start(k0, res.x[-1].copy(), res.bias_accel[-1].copy(), res.bias_gyro[-1].copy(),
-                 "gps/ins", res)  # fmt: skip
+                 "gps/ins", p0_from_gpsins(res.x[-1], res.P_diag[-1]), res)  # fmt: skip
+
+
+def p0_from_gpsins(x9: np.ndarray, p15: np.ndarray) -> np.ndarray:
+    """The MAN filter's 12-state initial variances from the GPS/INS error-state covariance:
+    δr_N, δr_E (m) → lat, lon (rad) through R_N, R_E (Groves eq. 2.105-2.106); h, velocity and
+    the small-angle attitude error as they are (≈ Euler-angle errors at small roll and pitch);
+    rates from the gyro-bias variance. Floored by :data:`P0_FLOOR`."""
+    from man_sim.earth import radii
+
+    rn, re = radii(x9[0])
+    p = np.empty(12)
+    p[0] = p15[0] / (rn + x9[2]) ** 2
+    p[1] = p15[1] / ((re + x9[2]) * np.cos(x9[0])) ** 2
+    p[2:9] = p15[2:9]
+    p[9:12] = p15[12:15]
+    return np.maximum(p, P0_FLOOR)
 
 
 # --------------------------------------------------------------------------- one run
@@ -386,7 +409,7 @@ def _navigate(key: RunKey, settings: Settings, inp: NavInputs, st: Start, root):
     r = r * key.r_scale
     x0 = np.concatenate([st.x9, gyro[1] if len(t) > 1 else np.zeros(3)])
     a, b, kp = settings.sigma
-    res = run_man(mi, key.architecture, af, x0, P0_DEFAULT, q=q, r=r, tune=settings.tuning,
+    res = run_man(mi, key.architecture, af, x0, st.P0, q=q, r=r, tune=settings.tuning,
                   alpha=a, beta=b, kappa=kp)  # fmt: skip
     return res.x[:, :9], res.P_diag, res.status, res.message
 
