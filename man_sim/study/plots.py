@@ -110,6 +110,11 @@ def drift_vs_time(
             fig, axs = plt.subplots(1, 2, figsize=(12, 4.5))
             for ax, m in zip(axs, PANELS, strict=True):
                 col = SERIES_OF[m]
+                finals = [dg.loc[(dg['architecture'] == a) & (dg['t'] == dg['t'].max()), col].abs().mean()
+                          for a in axis_order(dg, "architecture")]  # fmt: skip
+                fv = np.asarray(finals, dtype=float)
+                fv = fv[np.isfinite(fv) & (fv > 0)]
+                logy = bool(fv.size) and fv.max() / fv.min() > 100.0
                 for a in axis_order(dg, "architecture"):
                     d = dg[dg["architecture"] == a]
                     st = d.assign(e=d[col].abs()).groupby("t")["e"].agg(["mean", "std"])
@@ -122,9 +127,12 @@ def drift_vs_time(
                         label=f"{sty['label']} (n={n})",
                         c=sty["color"],
                     )
+                    lo = st["mean"] - st["std"].fillna(0)
+                    if logy:  # a ±1 std band below zero has no log: floor it at mean/10
+                        lo = np.maximum(lo, st["mean"] / 10.0)
                     ax.fill_between(
                         st.index,
-                        st["mean"] - st["std"].fillna(0),
+                        lo,
                         st["mean"] + st["std"].fillna(0),
                         color=sty["color"],
                         alpha=0.2,
@@ -133,7 +141,11 @@ def drift_vs_time(
                 desc, unit = metric_info(m)
                 ax.set(xlabel="time (s)", ylabel=f"|{desc.split()[0].lower()} error| ({unit})")
                 ax.set_title(f"{desc.split()[0]} error")
-                ax.set_ylim(bottom=0)
+                if logy:  # INS alone dwarfs MAN by > 2 decades: log scale keeps both readable
+                    ax.set_yscale("log")
+                    ax.set_ylim(bottom=max(fv.min() / 30.0, 1e-4))
+                else:
+                    ax.set_ylim(bottom=0)
                 ax.grid(alpha=0.3)
                 ax.legend(fontsize=8)
             fig.suptitle(f"{key_str('imu_grade', g)} IMU: error vs time, mean ± 1 std{ref}{title}")
