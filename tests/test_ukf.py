@@ -1,4 +1,23 @@
-"""The numba MAN UKF equals filterpy's UnscentedKalmanFilter on the same nonlinear model."""
+"""The numba MAN UKF equals filterpy's UnscentedKalmanFilter on the same nonlinear model.
+
+Equivalence is measured per state in units of the filter's own standard deviation,
+``|x_kernel − x_filterpy| / sqrt(P_filterpy,ii)`` (yaw difference wrapped), max over 100 steps
+and the 12 states, and ``|ΔP_ii| / P_ii`` for the covariance diagonal. σ is the scale on which
+two filters are "the same estimate"; it also puts lat/lon (rad, σ ≈ 3e-7) and velocity (m/s)
+on one footing. (Relative to the state magnitude the differences are ≤ 1e-14 — a norm under
+which 1e-9 would allow 6 m of latitude, so it is not used.)
+
+1e-9 σ cannot be met by any implementation that does not repeat filterpy's rounding bit for
+bit: filterpy against *itself* with a 1-ulp change of x0 (or P0) differs by 1-4e-8 σ after
+100 steps (``floor`` below), and perturbations from 1 ulp up to 1e-11 relative all land on
+that same level — it is the filter's own round-off noise, not a smooth sensitivity. It comes
+from (a) the pseudo-measurements, differences of O(25 m/s) and O(3 rad) one-step predictions
+resolving 1e-4 m/s and 1e-5 rad (≈ 10 significant digits), whose relative error is magnified
+by cond(S) and by innovations of up to 30 σ in this start-off-truth case, and (b) lat/lon in
+absolute radians: 1 ulp of longitude (2.2e-16 rad = 1.4 nm) is 7e-10 of σ_lon = 2 m, summed
+with |W0| = 3 (α = 0.5) every step with no measurement to pull it back — lat/lon carry the
+largest σ-normalised differences (≈ 40 ulp of longitude = 60 nm after 100 steps).
+"""
 
 from __future__ import annotations
 
@@ -6,10 +25,20 @@ import numpy as np
 import pytest
 
 from man_sim.airframe import default_xml, load_airframe
+from man_sim.attitude import wrap_pi_nb
 from man_sim.nav.man import filterpy_reference, inputs_from_truth, run_man, tuning
-from man_sim.nav.ukf import cholesky_nb, merwe_weights
+from man_sim.nav.ukf import (
+    cholesky_nb,
+    cholesky_upper_nb,
+    merwe_weights,
+    sigma_points_nb,
+    wrap_angle,
+    wrap_angle_nb,
+)
 
 X_COLS = ["lat", "lon", "h", "vn", "ve", "vd", "roll", "pitch", "yaw", "p_i", "q_i", "r_i"]
+NK = 101
+P0 = np.array([1e-13, 1e-13, 4, 0.25, 0.25, 0.25, 1e-4, 1e-4, 1e-4, 1e-4, 1e-4, 1e-4])
 
 
 @pytest.fixture(scope="module")
@@ -20,6 +49,18 @@ def short_truth():
     sc, p = load_scenario("racetrack")
     sc = sc.model_copy(update={"duration_s": 3.0})
     return fly(sc, 0, sc.aircraft_xml(p))
+
+
+@pytest.fixture(scope="module")
+def case(short_truth):
+    tr = short_truth
+    inp = _inputs(tr)
+    af = load_airframe(default_xml()).perturbed(10, "all_plus")
+    x0 = tr.data.loc[0, X_COLS].to_numpy(float).copy()
+    x0[3] += 0.5  # start off the truth so that the updates do real work
+    x0[7] += 0.01
+    q, r = tuning("man-sim", tr.dt)
+    return inp, af, x0, q, r
 
 
 def _inputs(tr):
@@ -34,7 +75,31 @@ def _inputs(tr):
                              h=d.h.values + g.standard_normal(n))  # fmt: skip
 
 
-def test_weights_and_cholesky():
+def _head(inp, nk):
+    return type(inp)(*(None if a is None else a[:nk] for a in vars(inp).values()))
+
+
+def _reference(arch, af, x0, P0_, q, r, inp, alpha):
+    step = filterpy_reference(arch, af, x0, P0_, q, r, alpha=alpha)
+    xs, ps = [], []
+    for k in range(1, NK):
+        ukf = step(k, inp)
+        xs.append(ukf.x.copy())
+        ps.append(np.diag(ukf.P).copy())
+    return np.array(xs), np.array(ps)
+
+
+def _sigma_err(xa, xb, pb):
+    """Per-state max over steps of |xa − xb| / sqrt(P_b,ii), yaw difference wrapped."""
+    dx = xa - xb
+    dx[:, 8] = (dx[:, 8] + np.pi) % (2 * np.pi) - np.pi
+    return (np.abs(dx) / np.sqrt(pb)).max(axis=0)
+
+
+def test_weights_cholesky_sigma_points():
+    import scipy.linalg
+    from filterpy.kalman import MerweScaledSigmaPoints
+
     Wm, Wc, lam = merwe_weights(12)
     assert Wm.shape == (25,) and abs(Wm.sum() - 1) < 1e-9
     A = np.array([[4.0, 2.0], [2.0, 3.0]])
@@ -42,39 +107,91 @@ def test_weights_and_cholesky():
     assert cholesky_nb(A, L) and np.allclose(L, np.linalg.cholesky(A), rtol=0, atol=1e-15)
     assert not cholesky_nb(np.array([[1.0, 2.0], [2.0, 1.0]]), L)
     assert not cholesky_nb(np.array([[np.nan, 0.0], [0.0, 1.0]]), L)
+    # upper factor as scipy.linalg.cholesky (filterpy's sqrt), reading only the upper triangle
+    g = np.random.default_rng(1)
+    B = g.standard_normal((12, 12))
+    A = B @ B.T + 12 * np.eye(12)
+    U = A.copy()
+    U[np.tril_indices(12, -1)] = np.nan  # must not be read
+    assert cholesky_upper_nb(U, 12)
+    Us = scipy.linalg.cholesky(A)
+    assert np.abs(np.triu(U) - Us).max() < 1e-14 * np.abs(Us).max()
+    assert not cholesky_upper_nb(np.array([[1.0, 2.0], [2.0, 1.0]]), 2)
+    # sigma points as MerweScaledSigmaPoints(…).sigma_points(x, P)
+    x = g.standard_normal(12)
+    for alpha in (1e-3, 0.5):
+        Wm, Wc, lam = merwe_weights(12, alpha)
+        S = np.empty((25, 12))
+        assert sigma_points_nb(x, A, lam, np.empty((12, 12)), S)
+        ref = MerweScaledSigmaPoints(12, alpha, 2.0, 0.0).sigma_points(x, A)
+        assert np.abs(S - ref).max() < 1e-13 * np.abs(ref).max()
 
 
-@pytest.mark.parametrize("arch", ["baseline", "airspeed_altimeter"])
-def test_equals_filterpy_100_steps(short_truth, arch):
-    tr = short_truth
-    inp = _inputs(tr)
-    af = load_airframe(default_xml()).perturbed(10, "all_plus")
-    x0 = tr.data.loc[0, X_COLS].to_numpy(float).copy()
-    x0[3] += 0.5  # start off the truth so that the updates do real work
-    x0[7] += 0.01
-    P0 = np.array([1e-13, 1e-13, 4, 0.25, 0.25, 0.25, 1e-4, 1e-4, 1e-4, 1e-4, 1e-4, 1e-4])
-    q, r = tuning("man-sim", tr.dt)
-    nk = 101
-    sub = type(inp)(*(None if a is None else a[:nk] for a in vars(inp).values()))
-    res = run_man(sub, arch, af, x0, P0, q=q, r=r, alpha=0.5)
+def test_wrap_angle():
+    a = np.array([-np.pi, -3.0, -1e-7, 0.0, 2e-9, 3.0, np.nextafter(np.pi, 0)])
+    for v in a:  # in range: returned exactly
+        assert wrap_angle_nb(v) == v and wrap_angle(float(v)) == v
+    for v in (np.pi, 3.5, -3.5, 7.0, -20.0, 1e3):  # out of range: as wrap_pi_nb
+        assert wrap_angle_nb(v) == wrap_pi_nb(v) == wrap_angle(v)
+    assert np.array_equal(wrap_angle(np.r_[a, 7.0]), np.r_[a, wrap_pi_nb(7.0)])
+
+
+@pytest.mark.parametrize("arch", ["baseline", "airspeed", "altimeter", "airspeed_altimeter"])
+def test_equals_filterpy_100_steps(case, arch):
+    inp, af, x0, q, r = case
+    res = run_man(_head(inp, NK), arch, af, x0, P0, q=q, r=r, alpha=0.5)
     assert res.status == "ok"
-    step = filterpy_reference(arch, af, x0, P0, q, r, alpha=0.5)
-    xs, ps = [], []
-    for k in range(1, nk):
-        ukf = step(k, inp)
-        xs.append(ukf.x.copy())
-        ps.append(np.diag(ukf.P).copy())
-    xs, ps = np.array(xs), np.array(ps)
-    dx = res.x[1:nk] - xs
-    dx[:, 8] = (dx[:, 8] + np.pi) % (2 * np.pi) - np.pi
-    scale = np.array([6.4e6, 6.4e6] + [1.0] * 10)  # lat/lon as metres
-    err_x = np.abs(dx * scale).max()
-    err_p = np.abs(res.P_diag[1:nk] - ps).max() / np.abs(ps).max(axis=0).min()
-    print(
-        f"{arch}: max |x - x_filterpy| = {err_x:.2e} (SI, lat/lon in m), "
-        f"max rel P diag diff = {err_p:.2e}"
-    )
-    assert np.abs(res.x[nk - 1, 3:6] - x0[3:6]).max() > 0.1  # the filter moved
-    # measured: ~6e-8 (alpha=0.5). Brief asks 1e-9: not met — S is ill-conditioned (cond ~1e6,
-    # attitude pseudo-measurement R = 1e-10 rad^2), rounding differences are amplified.
-    assert err_x < 1e-6
+    xs, ps = _reference(arch, af, x0, P0, q, r, inp, 0.5)
+    err = _sigma_err(res.x[1:NK], xs, ps)
+    err_p = (np.abs(res.P_diag[1:NK] - ps) / ps).max()
+    # the conditioning floor: filterpy against filterpy with a 1-ulp change of x0 / of P0
+    floor = max(
+        _sigma_err(_reference(arch, af, np.nextafter(x0, np.inf), P0, q, r, inp, 0.5)[0], xs,
+                   ps).max(),
+        _sigma_err(_reference(arch, af, x0, np.nextafter(P0, np.inf), q, r, inp, 0.5)[0], xs,
+                   ps).max(),
+    )  # fmt: skip
+    print(f"{arch}: max |x - x_fp|/sigma = {err.max():.2e} (lat/lon {err[:2].max():.2e}, "
+          f"others {err[2:].max():.2e}); max |dP_ii|/P_ii = {err_p:.2e}; "
+          f"filterpy 1-ulp floor = {floor:.2e}")  # fmt: skip
+    assert np.abs(res.x[NK - 1, 3:6] - x0[3:6]).max() > 0.1  # the filter moved
+    # measured (α = 0.5): 2.4-5.7e-8 σ overall (lat/lon), ≤ 1e-8 σ for h…r, P 1e-10-1e-9;
+    # floor 2.3-3.5e-8 σ. The bounds are ~2-3x the measured values, i.e. the tightest that
+    # the filter's own round-off allows (1e-9 is below the floor: asserted, as a record).
+    assert err.max() < 1e-7
+    assert err[2:].max() < 3e-8
+    assert err_p < 1e-8
+    assert floor > 1e-9
+
+
+def test_equals_filterpy_default_alpha(case):
+    """α = 1e-3 (the default): W0 = 1 − 1/α² ≈ −1e6, so the weighted sums cancel 6 digits and
+    filterpy's own 1-ulp floor is ~1e-2 σ after 100 steps; measured kernel vs filterpy
+    1.3-1.5e-2 σ, floor 0.7-1.0e-2 σ."""
+    inp, af, x0, q, r = case
+    res = run_man(_head(inp, NK), "baseline", af, x0, P0, q=q, r=r)
+    xs, ps = _reference("baseline", af, x0, P0, q, r, inp, 1e-3)
+    err = _sigma_err(res.x[1:NK], xs, ps).max()
+    print(f"alpha = 1e-3: max |x - x_fp|/sigma = {err:.2e}")
+    assert err < 0.1
+
+
+def test_missing_air_data_rows(case):
+    """A step without an air-data sample uses the other rows only: an airspeed architecture
+    with no airspeed samples is exactly the baseline (altimeter) one."""
+    inp, af, x0, q, r = case
+    sub = _head(inp, 40)
+    ref = {a: run_man(sub, a, af, x0, P0, q=q, r=r, alpha=0.5) for a in ("baseline", "altimeter")}
+    for arch, same in (("airspeed", "baseline"), ("airspeed_altimeter", "altimeter")):
+        no_air = _head(inp, 40)
+        no_air.tas = np.full(40, np.nan)
+        res = run_man(no_air, arch, af, x0, P0, q=q, r=r, alpha=0.5)
+        assert np.array_equal(res.x, ref[same].x) and np.isnan(res.innov[1:, 9:12]).all()
+    # gaps: NaN rows only where the sample is missing
+    gap = _head(inp, 40)
+    gap.h = gap.h.copy()
+    gap.h[10:20] = np.nan
+    res = run_man(gap, "airspeed_altimeter", af, x0, P0, q=q, r=r, alpha=0.5)
+    assert res.status == "ok"
+    assert np.isnan(res.innov[10:20, 12]).all() and np.isfinite(res.innov[20:, 12]).all()
+    assert np.isfinite(res.innov[1:, :12]).all()

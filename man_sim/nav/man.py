@@ -35,6 +35,17 @@ what identifies them as variances. ``"man-sim"`` (the default) scales with dt; s
 
 Divergence (non-positive-definite (n+λ)P or S, non-finite state) ends the run with status
 ``diverged`` and the time; the rest of the output is NaN. No exception escapes the kernel.
+
+Numerics (measured in ``tests/test_ukf.py``): :func:`man_kernel` equals
+:func:`filterpy_reference` to a few 1e-8 of the filter's own σ per state over 100 steps at
+α = 0.5, which is the round-off sensitivity of the filter itself (filterpy against filterpy
+with a 1-ulp change of x0 differs by the same amount). Two things set it: the
+pseudo-measurements are differences of one-step predictions of O(10) m/s and O(1) rad
+quantities that resolve O(dt) discrepancies (≈10 significant digits survive), and lat/lon
+are absolute radians whose ulp (1.4 nm) is ~1e-9 σ, summed with weights up to |W0|. At the
+default α = 1e-3 (|W0| ≈ 1e6) the same round-off reaches ~1e-2 σ in 100 steps and ~0.1 m of
+horizontal position in 60 s: results there are reproducible bit for bit, but any change of
+arithmetic moves them by that much.
 """
 
 from __future__ import annotations
@@ -46,14 +57,16 @@ import numpy as np
 from numba import njit
 
 from man_sim.airframe import Airframe
-from man_sim.attitude import euler_to_dcm_nb, wrap_pi_nb
+from man_sim.attitude import euler_to_dcm_nb
 from man_sim.nav.ins import ins_step_scalar
 from man_sim.nav.ukf import (
     merwe_weights,
     sigma_points_nb,
     ukf_update_nb,
-    weighted_cov_nb,
-    weighted_mean_nb,
+    unscented_mean_cov_nb,
+    update_work,
+    wrap_angle,
+    wrap_angle_nb,
 )
 from man_sim.nav.vdm import VDM, vdm_step_nb
 
@@ -118,25 +131,49 @@ def tuning(name: str = "man-sim", dt: float = 0.01) -> tuple[np.ndarray, np.ndar
 
 @njit(cache=True)
 def _h_sigma(xf, y, wind, use_air, use_alt, out):
-    """Predicted 13-measurement vector for one sigma point (χ_f = INS, y = VDM of the prior)."""
+    """Predicted measurements for one sigma point (χ_f = INS, y = VDM of the prior) into
+    ``out``, compactly: rows 0-8 always, then u v w if ``use_air``, then h if ``use_alt``
+    (the order of :data:`MEAS_NAMES`, skipping rows not used). Returns the row count."""
+    _h_core(xf, y, out)
+    m = 9
+    if use_air:
+        _h_air(xf, wind, out, m)
+        m = 12
+    if use_alt:
+        out[m] = xf[2]
+        m += 1
+    return m
+
+
+@njit(cache=True)
+def _h_core(xf, y, out):
+    """Rows 0-8 of h: v_INS − v_VDM, wrap(Φ_INS − Φ_VDM), p q r of χ_f (eq. 2.36-2.37)."""
     for i in range(3):
         out[i] = xf[3 + i] - y[3 + i]
     for i in range(3):
-        out[3 + i] = wrap_pi_nb(xf[6 + i] - y[6 + i])
+        out[3 + i] = wrap_angle_nb(xf[6 + i] - y[6 + i])
     for i in range(3):
         out[6 + i] = xf[9 + i]
+
+
+@njit(cache=True)
+def _h_air(xf, wind, out, j):
+    """u v w = C_n^b (vⁿ − wⁿ) of χ_f into out[j:j+3] (eq. 2.38-2.40)."""
     c00, c01, c02, c10, c11, c12, c20, c21, c22 = euler_to_dcm_nb(xf[6], xf[7], xf[8])
     an, ae, ad = xf[3] - wind[0], xf[4] - wind[1], xf[5] - wind[2]
-    out[9] = c00 * an + c10 * ae + c20 * ad
-    out[10] = c01 * an + c11 * ae + c21 * ad
-    out[11] = c02 * an + c12 * ae + c22 * ad
-    out[12] = xf[2]
+    out[j] = c00 * an + c10 * ae + c20 * ad
+    out[j + 1] = c01 * an + c11 * ae + c21 * ad
+    out[j + 2] = c02 * an + c12 * ae + c22 * ad
 
 
 @njit(cache=True)
 def man_kernel(t, dv, gyro, ctrl, rho, tas, alpha, beta, hbaro, x0, P0, Qd, Rd,
                use_air, use_alt, wind, cv, pv, J, Jinv, Wm, Wc, lam):  # fmt: skip
-    """The whole MAN run (see module docstring). Returns (X, Pdiag, innov, code, k_fail)."""
+    """The whole MAN run (see module docstring). Returns (X, Pdiag, innov, code, k_fail).
+
+    Every array is allocated once, before the loop; measurement-size arrays at the largest
+    size (13) and used in their first m entries.
+    """
     N = t.shape[0]
     n = 12
     ns = 2 * n + 1
@@ -148,18 +185,22 @@ def man_kernel(t, dv, gyro, ctrl, rho, tas, alpha, beta, hbaro, x0, P0, Qd, Rd,
     for i in range(n):
         X[0, i] = x[i]
         Pd[0, i] = P[i, i]
-    L = np.empty((n, n))
+    U = np.empty((n, n))
     Sg = np.empty((ns, n))
     Sf = np.empty((ns, n))
+    DX = np.empty((ns, n))
     Yv = np.empty((ns, n))
-    H13 = np.empty((ns, 13))
-    zf = np.zeros(13)
-    work = np.empty((2, n))
-    u4 = np.empty(4)
+    Hz = np.empty((ns, 13))
+    z = np.zeros(13)
+    Rm = np.empty(13)
+    innov = np.empty(13)
     rows = np.empty(13, dtype=np.int64)
+    work = np.empty((2, n))
+    uwork = update_work(n, 13)
+    u4 = np.empty(4)
     for k in range(1, N):
         dt = t[k] - t[k - 1]
-        if not sigma_points_nb(x, P, lam, L, Sg):
+        if not sigma_points_nb(x, P, lam, U, Sg):
             return X, Pd, INN, 1, k
         # f: INS with the sigma point's own rates for attitude (eq. 2.35)
         for s in range(ns):
@@ -170,58 +211,57 @@ def man_kernel(t, dv, gyro, ctrl, rho, tas, alpha, beta, hbaro, x0, P0, Qd, Rd,
                 Sf[s, i] = r[i]
             for i in range(9, 12):
                 Sf[s, i] = Sg[s, i]
-        for s in range(1, ns):  # yaw continuous about the central point for the mean
-            Sf[s, 8] = Sf[0, 8] + wrap_pi_nb(Sf[s, 8] - Sf[0, 8])
-        weighted_mean_nb(Wm, Sf, x)
-        weighted_cov_nb(Wc, Sf, x, Sf, x, P)
-        for i in range(n):
-            P[i, i] += Qd[i]
+        # x⁻, P⁻ (yaw unwrapped about the central point for the mean, residuals wrapped)
+        unscented_mean_cov_nb(Wm, Wc, Sf, 8, x, P, DX, Qd)
+        # measurement vector (eq. 2.37-2.41): rows 0-8, u v w if sampled, h if sampled
+        air = (
+            use_air and math.isfinite(tas[k]) and math.isfinite(alpha[k]) and math.isfinite(beta[k])
+        )
+        alt = use_alt and math.isfinite(hbaro[k])
+        for i in range(9):
+            rows[i] = i
+            z[i] = 0.0
+            Rm[i] = Rd[i]
+        z[6], z[7], z[8] = gyro[k, 0], gyro[k, 1], gyro[k, 2]
+        m = 9
+        if air:
+            ca, cb = math.cos(alpha[k]), math.cos(beta[k])
+            z[9] = tas[k] * ca * cb
+            z[10] = tas[k] * math.sin(beta[k])
+            z[11] = tas[k] * math.sin(alpha[k]) * cb
+            for i in range(9, 12):
+                rows[i] = i
+                Rm[i] = Rd[i]
+            m = 12
+        if alt:
+            z[m] = hbaro[k]
+            rows[m] = 12
+            Rm[m] = Rd[12]
+            m += 1
         # h: VDM of the same prior sigma points (eq. 2.36)
         for i in range(4):
             u4[i] = 0.5 * (ctrl[k - 1, i] + ctrl[k, i])
         rk = 0.5 * (rho[k - 1] + rho[k])
         for s in range(ns):
             vdm_step_nb(Sg[s], u4, rk, wind, cv, pv, J, Jinv, dt, Yv[s], work)
-            _h_sigma(Sf[s], Yv[s], wind, use_air, use_alt, H13[s])
-        # measurement vector (eq. 2.37-2.41)
-        zf[6], zf[7], zf[8] = gyro[k, 0], gyro[k, 1], gyro[k, 2]
-        m = 9
-        for i in range(9):
-            rows[i] = i
-        if use_air and math.isfinite(tas[k]) and math.isfinite(alpha[k]) and math.isfinite(beta[k]):
-            ca, cb = math.cos(alpha[k]), math.cos(beta[k])
-            zf[9] = tas[k] * ca * cb
-            zf[10] = tas[k] * math.sin(beta[k])
-            zf[11] = tas[k] * math.sin(alpha[k]) * cb
-            rows[9], rows[10], rows[11] = 9, 10, 11
-            m = 12
-        if use_alt and math.isfinite(hbaro[k]):
-            zf[12] = hbaro[k]
-            rows[m] = 12
-            m += 1
-        Sz = np.empty((ns, m))
-        z = np.empty(m)
-        Rm = np.empty(m)
-        for j in range(m):
-            z[j] = zf[rows[j]]
-            Rm[j] = Rd[rows[j]]
+            _h_core(Sf[s], Yv[s], Hz[s])
+        # optional rows in their own loops: inside one loop LLVM speculates the (cheap to it)
+        # trig of the DCM even when the rows are not used
+        if air:
             for s in range(ns):
-                Sz[s, j] = H13[s, rows[j]]
-        innov = np.empty(m)
-        ok = ukf_update_nb(x, P, Sf, Sz, z, Rm, Wm, Wc, np.empty(m), np.empty((m, m)),
-                           np.empty((n, m)), np.empty((n, m)), np.empty((m, m)), innov)  # fmt: skip
-        if not ok:
+                _h_air(Sf[s], wind, Hz[s], 9)
+        if alt:
+            for s in range(ns):
+                Hz[s, m - 1] = Sf[s, 2]
+        if not ukf_update_nb(x, P, DX, Hz, m, z, Rm, Wm, Wc, uwork, innov):
             return X, Pd, INN, 2, k
-        x[8] = wrap_pi_nb(x[8])
+        x[8] = wrap_angle_nb(x[8])
         finite = True
         for i in range(n):
             if not math.isfinite(x[i]):
                 finite = False
-            for j in range(i + 1, n):
-                a = 0.5 * (P[i, j] + P[j, i])
-                P[i, j] = a
-                P[j, i] = a
-                if not math.isfinite(a):
+            for j in range(i, n):
+                if not math.isfinite(P[i, j]):
                     finite = False
         if not finite:
             return X, Pd, INN, 3, k
@@ -351,8 +391,9 @@ def filterpy_reference(arch: str, airframe: Airframe, x0, P0, q, r, alpha: float
     filterpy's ``hx`` sees only the propagated sigma points; the thesis' h runs the VDM on the
     *prior* sigma points, so ``fx`` (called once per sigma point, in order) records each prior
     point and ``hx`` (called in the same order) takes the matching one. Yaw is handled with
-    filterpy's hooks (``x_mean_fn`` unwraps about the central point, ``residual_x`` wraps),
-    the same arithmetic as :func:`man_kernel`. Uses every measurement row of ``arch`` each step.
+    filterpy's hooks (``x_mean_fn`` unwraps about the central point, ``residual_x`` wraps,
+    both with :func:`man_sim.nav.ukf.wrap_angle`) and wrapped after each update, the same
+    arithmetic as :func:`man_kernel`. Uses every measurement row of ``arch`` each step.
 
     filterpy 2.0's ``predict`` ends by re-drawing ``sigmas_f`` from (x⁻, P⁻); those points have
     no prior counterpart for the VDM, so the reference restores the propagated points (the
@@ -383,17 +424,17 @@ def filterpy_reference(arch: str, airframe: Airframe, x0, P0, q, r, alpha: float
         ctx["i"] += 1
         y = vdm.predict(xp, ctx["u"], ctx["rho"], ctx["dt"], wind)[0]
         out = np.empty(13)
-        _h_sigma(np.ascontiguousarray(xf), y, wind, use_air, use_alt, out)
-        return out[rows]
+        m = _h_sigma(np.ascontiguousarray(xf), y, wind, use_air, use_alt, out)
+        return out[:m]
 
     def x_mean(sigmas, Wm):
         s = np.array(sigmas)
-        s[1:, 8] = s[0, 8] + (s[1:, 8] - s[0, 8] + np.pi) % (2 * np.pi) - np.pi
+        s[1:, 8] = s[0, 8] + wrap_angle(s[1:, 8] - s[0, 8])
         return Wm @ s
 
     def residual_x(a, b):
         d = a - b
-        d[8] = (d[8] + np.pi) % (2 * np.pi) - np.pi
+        d[8] = wrap_angle(d[8])
         return d
 
     pts = MerweScaledSigmaPoints(12, alpha=alpha, beta=beta, kappa=kappa)
@@ -423,6 +464,7 @@ def filterpy_reference(arch: str, airframe: Airframe, x0, P0, q, r, alpha: float
         if use_alt:
             z[12] = inp.h[k]
         ukf.update(z[rows])
+        ukf.x[8] = wrap_angle(ukf.x[8])  # as man_kernel: the yaw estimate kept in [-π, π)
         return ukf
 
     return step

@@ -1,19 +1,32 @@
 """Generic unscented-Kalman machinery as numba kernels (no Python per sigma point).
 
-The algorithm is exactly filterpy 2.0's ``UnscentedKalmanFilter`` with
-``MerweScaledSigmaPoints`` (van der Merwe 2004; Wan & van der Merwe 2000), so that a filter
-built from these kernels equals filterpy to rounding (``tests/test_ukf.py``):
+The algorithm is filterpy 2.0's ``UnscentedKalmanFilter`` with ``MerweScaledSigmaPoints``
+(van der Merwe 2004; Wan & van der Merwe 2000), written with the same conventions and, where
+it costs nothing, the same order of floating-point operations, so that a filter built from
+these kernels equals filterpy to rounding (``tests/test_ukf.py``):
 
-* sigma points: ``U = chol((n+λ)P)`` (upper, ``U^T U = (n+λ)P``), ``χ_0 = x``,
-  ``χ_{i+1} = x + U[i]``, ``χ_{n+i+1} = x − U[i]`` (i.e. ± the columns of the lower factor);
+* sigma points: ``U = chol((n+λ)P)`` upper triangular (``UᵀU = (n+λ)P``, read from the upper
+  triangle of P as ``scipy.linalg.cholesky`` does), ``χ_0 = x``, ``χ_{k+1} = x + U[k]``,
+  ``χ_{n+k+1} = x − U[k]`` (rows of U);
 * weights: from filterpy (:func:`merwe_weights` calls ``MerweScaledSigmaPoints`` once; the
   arrays are passed to the kernels);
-* predict: ``x⁻ = Σ Wm χ_f``, ``P⁻ = Σ Wc (χ_f − x⁻)(χ_f − x⁻)ᵀ + Q``;
-* update: ``ẑ = Σ Wm γ``, ``S = Σ Wc (γ − ẑ)(γ − ẑ)ᵀ + R``,
-  ``Pxz = Σ Wc (χ_f − x⁻)(γ − ẑ)ᵀ``, ``K = Pxz S⁻¹``, ``x⁺ = x⁻ + K(z − ẑ)``,
-  ``P⁺ = P⁻ − K S Kᵀ``.
+* predict (``unscented_transform`` with ``x_mean_fn``/``residual_x``): ``x⁻ = Σ Wm χ_f``
+  (an angle state unwrapped about χ_f,0 first), ``P⁻ = Σ_k Wc_k (d_k d_kᵀ) + Q`` with
+  ``d_k = residual(χ_f,k, x⁻)``, accumulated in k order as filterpy's loop does;
+* update: ``ẑ = Σ Wm γ``, ``S = Σ Wc (γ − ẑ)(γ − ẑ)ᵀ + R``, ``Pxz = Σ_k Wc_k (d_k e_kᵀ)``
+  (filterpy's ``cross_variance``), ``K = Pxz S⁻¹``, ``x⁺ = x⁻ + K(z − ẑ)``,
+  ``P⁺ = P⁻ − K (S Kᵀ)`` (filterpy's form).
 
-Failure is reported, never raised: :func:`cholesky_nb` returns ``False`` for a matrix that is
+Differences from filterpy that are only rounding: sums run sequentially (NumPy's ``dot``
+uses BLAS blocking), ``K`` comes from Cholesky solves instead of ``inv(S)``, and the
+symmetric matrices (P⁻, S, P⁺) are computed in the upper triangle and mirrored; filterpy
+never reads P's lower triangle either (its Cholesky reads the upper one).
+
+Angles: an optional state index ``iang`` is an angle; its residuals are wrapped to [−π, π)
+with :func:`wrap_angle_nb`, which returns in-range values unchanged (exactly) and equals
+``(a + π) mod 2π − π`` otherwise.
+
+Failure is reported, never raised: the Cholesky kernels return ``False`` for a matrix that is
 not (numerically) positive definite or not finite; callers turn that into status ``diverged``.
 """
 
@@ -23,6 +36,9 @@ import math
 
 import numpy as np
 from numba import njit
+
+_PI = math.pi
+_TWO_PI = 2.0 * math.pi
 
 
 def merwe_weights(n: int, alpha: float = 1e-3, beta: float = 2.0, kappa: float = 0.0):
@@ -35,6 +51,24 @@ def merwe_weights(n: int, alpha: float = 1e-3, beta: float = 2.0, kappa: float =
     pts = MerweScaledSigmaPoints(n, alpha=alpha, beta=beta, kappa=kappa)
     lam = alpha**2 * (n + kappa) - n
     return np.ascontiguousarray(pts.Wm), np.ascontiguousarray(pts.Wc), float(lam)
+
+
+@njit(cache=True)
+def wrap_angle_nb(a):
+    """``a`` wrapped to [−π, π): unchanged (exact) if already in range, else
+    ``(a + π) mod 2π − π`` (:func:`man_sim.attitude.wrap_pi_nb`, which rounds in-range values
+    to the spacing of π and costs an fmod)."""
+    if a >= -_PI and a < _PI:
+        return a
+    return (a + _PI) % _TWO_PI - _PI
+
+
+def wrap_angle(a):
+    """NumPy twin of :func:`wrap_angle_nb` (floats or arrays), for the filterpy reference."""
+    if isinstance(a, float):
+        return a if -_PI <= a < _PI else (a + _PI) % _TWO_PI - _PI
+    a = np.asarray(a, dtype=np.float64)
+    return np.where((a >= -_PI) & (a < _PI), a, (a + _PI) % _TWO_PI - _PI)
 
 
 @njit(cache=True)
@@ -62,101 +96,215 @@ def cholesky_nb(A, L):
 
 
 @njit(cache=True)
-def chol_solve_right_nb(L, B, out):
-    """``out = B S⁻¹`` for S = L Lᵀ (B has shape (r, m)); used for K = Pxz S⁻¹."""
-    r, m = B.shape
-    for row in range(r):
-        # solve S y = b  with b = B[row] (S symmetric → y = (B S^-1)[row])
-        for i in range(m):
-            s = B[row, i]
-            for k in range(i):
-                s -= L[i, k] * out[row, k]
-            out[row, i] = s / L[i, i]
-        for i in range(m - 1, -1, -1):
-            s = out[row, i]
-            for k in range(i + 1, m):
-                s -= L[k, i] * out[row, k]
-            out[row, i] = s / L[i, i]
-    return out
+def cholesky_upper_nb(U, n):
+    """In place: the upper triangle of ``U[:n, :n]`` (a symmetric matrix) becomes its upper
+    Cholesky factor (``UᵀU = A``, the convention of ``scipy.linalg.cholesky``); the strict
+    lower triangle is not read or written. ``False`` on a non-positive or non-finite pivot."""
+    for j in range(n):
+        s = U[j, j]
+        for k in range(j):
+            s -= U[k, j] * U[k, j]
+        if not (s > 0.0) or not math.isfinite(s):
+            return False
+        d = math.sqrt(s)
+        U[j, j] = d
+        for i in range(j + 1, n):
+            s = U[j, i]
+            for k in range(j):
+                s -= U[k, j] * U[k, i]
+            U[j, i] = s / d
+    return True
 
 
 @njit(cache=True)
-def sigma_points_nb(x, P, lam, L, out):
-    """Merwe sigma points of (x, P) into ``out`` (2n+1, n); ``L`` (n, n) scratch.
+def sigma_points_nb(x, P, lam, U, out):
+    """Merwe sigma points of (x, P) into ``out`` (2n+1, n); ``U`` (n, n) scratch (receives the
+    upper factor of (n+λ)P in its upper triangle; only P's upper triangle is read).
     Returns ``False`` if (n+λ)P is not positive definite."""
     n = x.shape[0]
-    c = n + lam
-    A = P * c
-    if not cholesky_nb(A, L):
+    c = lam + n
+    for i in range(n):
+        for j in range(i, n):
+            U[i, j] = c * P[i, j]
+    if not cholesky_upper_nb(U, n):
         return False
     for j in range(n):
         out[0, j] = x[j]
-    for i in range(n):
-        for j in range(n):
-            out[i + 1, j] = x[j] + L[j, i]
-            out[n + i + 1, j] = x[j] - L[j, i]
+    for k in range(n):
+        for j in range(k):
+            out[k + 1, j] = x[j]
+            out[n + k + 1, j] = x[j]
+        for j in range(k, n):
+            u = U[k, j]
+            out[k + 1, j] = x[j] + u
+            out[n + k + 1, j] = x[j] - u
     return True
 
 
 @njit(cache=True)
-def weighted_mean_nb(Wm, S, out):
-    """``out = Σ_i Wm[i] S[i]`` (plain weighted mean, as filterpy's default ``x_mean_fn``)."""
-    m = S.shape[1]
+def unscented_mean_cov_nb(Wm, Wc, S, iang, xm, P, D, Qdiag):
+    """Predict half of the unscented transform, in place: ``xm`` (n,) = Σ Wm S (the angle
+    column ``iang`` unwrapped about S[0, iang]; ``iang < 0``: none), ``D`` (2n+1, n) = the
+    residuals S − xm (angle wrapped), ``P`` (n, n) = Σ Wc D Dᵀ + diag(Qdiag) (full, symmetric)."""
+    ns, n = S.shape
+    for j in range(n):
+        xm[j] = 0.0
+    for i in range(ns):
+        w = Wm[i]
+        for j in range(n):
+            xm[j] += w * S[i, j]
+    if iang >= 0:
+        a0 = S[0, iang]
+        acc = Wm[0] * a0
+        for i in range(1, ns):
+            acc += Wm[i] * (a0 + wrap_angle_nb(S[i, iang] - a0))
+        xm[iang] = acc
+    for i in range(ns):
+        for j in range(n):
+            D[i, j] = S[i, j] - xm[j]
+        if iang >= 0:
+            D[i, iang] = wrap_angle_nb(D[i, iang])
+    sym_wcov_nb(Wc, D, n, P)
+    for j in range(n):
+        P[j, j] += Qdiag[j]
+
+
+@njit(cache=True)
+def sym_wcov_nb(Wc, D, m, out):
+    """``out[:m, :m] = Σ_i Wc[i] (D[i] D[i]ᵀ)`` over the first m columns of D, summed in i order
+    as filterpy's ``P += Wc[i] * outer(y, y)``. Each term is ``Wc[i] * (D[i,j] * D[i,k])``, so
+    the result is exactly symmetric (the product commutes) without mirroring."""
     for j in range(m):
-        out[j] = 0.0
-    for i in range(S.shape[0]):
+        for k in range(m):
+            out[j, k] = 0.0
+    for i in range(D.shape[0]):
+        w = Wc[i]
+        for j in range(m):
+            dj = D[i, j]
+            for k in range(m):
+                out[j, k] += w * (dj * D[i, k])
+
+
+@njit(cache=True)
+def ukf_update_nb(x, P, DX, Sz, m, z, Rdiag, Wm, Wc, work, innov):
+    """Measurement update in place (filterpy's ``update``) with the first ``m`` columns of the
+    measurement arrays (allocated once at the largest size and reused).
+
+    ``DX`` (2n+1, n) the state residuals of the propagated sigma points (from
+    :func:`unscented_mean_cov_nb`), ``Sz`` (2n+1, ≥m) their predicted measurements, ``z`` and
+    ``Rdiag`` (≥m,) measurement and variances; ``work`` scratch from :func:`update_work`;
+    ``innov`` (≥m,) receives z − ẑ. ``False`` if S is not positive definite.
+
+    Gains and cross covariances are held transposed, (m, n), so that the inner loops run over
+    the n states contiguously; every element is still summed in filterpy's order.
+    """
+    ns, n = DX.shape
+    # work rows: [0, ns) DZ | S (m) | U (m) | Pxzᵀ (m) | Kᵀ (m) | S Kᵀ (m) | ẑ, acc (2)
+    o_s = ns
+    o_u = o_s + m
+    o_p = o_u + m
+    o_k = o_p + m
+    o_t = o_k + m
+    zh = work[o_t + m]
+    acc = work[o_t + m + 1]
+    for j in range(m):
+        zh[j] = 0.0
+    for i in range(ns):
         w = Wm[i]
         for j in range(m):
-            out[j] += w * S[i, j]
-    return out
-
-
-@njit(cache=True)
-def weighted_cov_nb(Wc, A, amean, B, bmean, out):
-    """``out = Σ_i Wc[i] (A[i] − ā)(B[i] − b̄)ᵀ``."""
-    na, nb = A.shape[1], B.shape[1]
-    for j in range(na):
-        for k in range(nb):
-            out[j, k] = 0.0
-    for i in range(A.shape[0]):
-        w = Wc[i]
-        for j in range(na):
-            dj = w * (A[i, j] - amean[j])
-            for k in range(nb):
-                out[j, k] += dj * (B[i, k] - bmean[k])
-    return out
-
-
-@njit(cache=True)
-def ukf_update_nb(x, P, Sx, Sz, z, Rdiag, Wm, Wc, zhat, S, Pxz, K, L, innov):
-    """Measurement update in place (filterpy's ``update``).
-
-    ``Sx`` (2n+1, n) propagated sigma points, ``Sz`` (2n+1, m) their predicted measurements,
-    ``z`` (m,), ``Rdiag`` (m,) measurement variances; ``zhat``, ``S``, ``Pxz``, ``K``, ``L``
-    scratch of matching shapes; ``innov`` (m,) receives z − ẑ. ``False`` if S is not PD.
-    """
-    n = x.shape[0]
-    m = z.shape[0]
-    weighted_mean_nb(Wm, Sz, zhat)
-    weighted_cov_nb(Wc, Sz, zhat, Sz, zhat, S)
-    for j in range(m):
-        S[j, j] += Rdiag[j]
-    weighted_cov_nb(Wc, Sx, x, Sz, zhat, Pxz)
-    if not cholesky_nb(S, L):
-        return False
-    chol_solve_right_nb(L, Pxz, K)
-    for j in range(m):
-        innov[j] = z[j] - zhat[j]
-    for i in range(n):
-        s = 0.0
+            zh[j] += w * Sz[i, j]
+    for i in range(ns):
         for j in range(m):
-            s += K[i, j] * innov[j]
-        x[i] += s
-    # P -= K S K^T  (= Pxz K^T since K S = Pxz)
-    for i in range(n):
-        for k in range(n):
-            s = 0.0
-            for j in range(m):
-                s += Pxz[i, j] * K[k, j]
-            P[i, k] -= s
+            work[i, j] = Sz[i, j] - zh[j]
+    # S = Σ Wc (dz dzᵀ) + R (exactly symmetric)
+    for j in range(m):
+        for k in range(m):
+            work[o_s + j, k] = 0.0
+    for i in range(ns):
+        w = Wc[i]
+        for j in range(m):
+            dj = work[i, j]
+            for k in range(m):
+                work[o_s + j, k] += w * (dj * work[i, k])
+    for j in range(m):
+        work[o_s + j, j] += Rdiag[j]
+    # Pxzᵀ = Σ Wc (dz dxᵀ)  (filterpy's cross_variance, Wc * (dx_a dz_j))
+    for j in range(m):
+        for a in range(n):
+            work[o_p + j, a] = 0.0
+    for i in range(ns):
+        w = Wc[i]
+        for j in range(m):
+            dz = work[i, j]
+            for a in range(n):
+                work[o_p + j, a] += w * (DX[i, a] * dz)
+    # U: upper Cholesky factor of S
+    for j in range(m):
+        for k in range(j, m):
+            work[o_u + j, k] = work[o_s + j, k]
+    Uf = work[o_u : o_u + m]
+    if not cholesky_upper_nb(Uf, m):
+        return False
+    # K = Pxz S⁻¹, i.e. K (UᵀU) = Pxz, for all n rows of K at once (columns of Kᵀ):
+    # W U = Pxz (forward over j), K Uᵀ = W (backward over j)
+    for j in range(m):
+        for a in range(n):
+            acc[a] = work[o_p + j, a]
+        for i in range(j):
+            u = Uf[i, j]
+            for a in range(n):
+                acc[a] -= work[o_k + i, a] * u
+        d = Uf[j, j]
+        for a in range(n):
+            work[o_k + j, a] = acc[a] / d
+    for j in range(m - 1, -1, -1):
+        for a in range(n):
+            acc[a] = work[o_k + j, a]
+        for i in range(j + 1, m):
+            u = Uf[j, i]
+            for a in range(n):
+                acc[a] -= work[o_k + i, a] * u
+        d = Uf[j, j]
+        for a in range(n):
+            work[o_k + j, a] = acc[a] / d
+    # x += K (z − ẑ)
+    for j in range(m):
+        innov[j] = z[j] - zh[j]
+    for a in range(n):
+        acc[a] = 0.0
+    for j in range(m):
+        y = innov[j]
+        for a in range(n):
+            acc[a] += work[o_k + j, a] * y
+    for a in range(n):
+        x[a] += acc[a]
+    # T = S Kᵀ (m, n)
+    for j in range(m):
+        for a in range(n):
+            acc[a] = 0.0
+        for i in range(m):
+            sji = work[o_s + j, i]
+            for a in range(n):
+                acc[a] += sji * work[o_k + i, a]
+        for a in range(n):
+            work[o_t + j, a] = acc[a]
+    # P -= K T (filterpy's P - dot(K, dot(S, K.T))); upper triangle kept, mirrored
+    for a in range(n):
+        for b in range(n):
+            acc[b] = 0.0
+        for j in range(m):
+            kj = work[o_k + j, a]
+            for b in range(n):
+                acc[b] += kj * work[o_t + j, b]
+        for b in range(a, n):
+            P[a, b] -= acc[b]
+    for a in range(n):
+        for b in range(a + 1, n):
+            P[b, a] = P[a, b]
     return True
+
+
+@njit(cache=True)
+def update_work(n, m_max):
+    """Scratch for :func:`ukf_update_nb`: (2n+1 + 5 m_max + 2, max(n, m_max)) doubles."""
+    return np.empty((2 * n + 1 + 5 * m_max + 2, max(n, m_max)))
