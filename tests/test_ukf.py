@@ -4,8 +4,9 @@ Equivalence is measured per state in units of the filter's own standard deviatio
 ``|x_kernel − x_filterpy| / sqrt(P_filterpy,ii)`` (yaw difference wrapped), max over 100 steps
 and the 12 states, and ``|ΔP_ii| / P_ii`` for the covariance diagonal. σ is the scale on which
 two filters are "the same estimate"; it also puts lat/lon (rad, σ ≈ 3e-7) and velocity (m/s)
-on one footing. (Relative to the state magnitude the differences are ≤ 1e-14 — a norm under
-which 1e-9 would allow 6 m of latitude, so it is not used.)
+on one footing. (Relative to each state's magnitude the differences are ≤ 3e-10 — east
+velocity, which passes near zero — and ~1e-14 for lat/lon: that norm meets 1e-9, but it would
+let 1e-9 of latitude be 6 m, so it is not the one asserted.)
 
 1e-9 σ cannot be met by any implementation that does not repeat filterpy's rounding bit for
 bit: filterpy against *itself* with a 1-ulp change of x0 (or P0) differs by 1-4e-8 σ after
@@ -16,7 +17,7 @@ resolving 1e-4 m/s and 1e-5 rad (≈ 10 significant digits), whose relative erro
 by cond(S) and by innovations of up to 30 σ in this start-off-truth case, and (b) lat/lon in
 absolute radians: 1 ulp of longitude (2.2e-16 rad = 1.4 nm) is 7e-10 of σ_lon = 2 m, summed
 with |W0| = 3 (α = 0.5) every step with no measurement to pull it back — lat/lon carry the
-largest σ-normalised differences (≈ 40 ulp of longitude = 60 nm after 100 steps).
+largest σ-normalised differences (25-100 ulp of lat/lon, i.e. 0.05-0.12 µm, after 100 steps).
 """
 
 from __future__ import annotations

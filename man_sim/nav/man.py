@@ -43,9 +43,9 @@ with a 1-ulp change of x0 differs by the same amount). Two things set it: the
 pseudo-measurements are differences of one-step predictions of O(10) m/s and O(1) rad
 quantities that resolve O(dt) discrepancies (≈10 significant digits survive), and lat/lon
 are absolute radians whose ulp (1.4 nm) is ~1e-9 σ, summed with weights up to |W0|. At the
-default α = 1e-3 (|W0| ≈ 1e6) the same round-off reaches ~1e-2 σ in 100 steps and ~0.1 m of
-horizontal position in 60 s: results there are reproducible bit for bit, but any change of
-arithmetic moves them by that much.
+default α = 1e-3 (|W0| ≈ 1e6) the same round-off reaches ~1e-2 σ in 100 steps and 0.1-0.9 m
+of horizontal position in 300 s (velocity ~1e-5 m/s): results there are reproducible bit for
+bit, but any change of arithmetic (or a 1-ulp change of x0) moves them by that much.
 """
 
 from __future__ import annotations
