@@ -153,10 +153,34 @@ def gravity_ned_nb(lat, h):
     """Gravity g^n (N, E, D) (m/s²) at geodetic latitude/height: JSBSim's J2 gravitation plus
     centrifugal, resolved in local NED (Groves 2013 eq. 2.133). Independent of longitude;
     the east component is exactly zero."""
-    x, _, z = geodetic_to_ecef_nb(lat, 0.0, h)
-    gx, _, gz = gravity_ecef_nb(x, 0.0, z)
-    sl = math.sin(lat)
-    cl = math.cos(lat)
+    sl, cl, _, re = geo_nb(lat)
+    return gravity_ned_sc_nb(sl, cl, re, h)
+
+
+@njit(cache=True)
+def geo_nb(lat):
+    """(sin L, cos L, RN, RE) of a latitude: the trig computed once for callers that need
+    several of radii, Earth rate and gravity at one latitude (same expressions as radii_nb)."""
+    s = math.sin(lat)
+    d = 1.0 - E2 * s * s
+    re = R0 / math.sqrt(d)
+    return s, math.cos(lat), re * (1.0 - E2) / d, re
+
+
+@njit(cache=True)
+def gravity_ned_sc_nb(sl, cl, re, h):
+    """:func:`gravity_ned_nb` from sin L, cos L and RE (bit-identical: the same operations as
+    geodetic_to_ecef_nb(lat, 0, h) → gravity_ecef_nb → NED, with the lon = 0 terms dropped,
+    which are exact: cos 0 = 1, y = 0)."""
+    x = (re + h) * cl
+    z = ((1.0 - E2) * re + h) * sl
+    r2 = x * x + z * z
+    r = math.sqrt(r2)
+    sl2 = (z / r) ** 2
+    pre = 1.5 * J2 * (A_JSB / r) ** 2
+    gm_r3 = GM / (r2 * r)
+    gx = -gm_r3 * (1.0 + pre * (1.0 - 5.0 * sl2)) * x + OMEGA_IE * OMEGA_IE * x
+    gz = -gm_r3 * (1.0 + pre * (3.0 - 5.0 * sl2)) * z
     return -sl * gx + cl * gz, 0.0, -cl * gx - sl * gz
 
 

@@ -62,53 +62,49 @@ from man_sim.attitude import (
     quat_to_euler_nb,
     rotvec_to_quat_nb,
 )
-from man_sim.earth import OMEGA_IE, gravity_ned_nb, radii_nb
+from man_sim.earth import OMEGA_IE, geo_nb, gravity_ned_sc_nb
 
 #: Names of the 9 INS states, in order.
-STATE_NAMES: tuple[str, ...] = ("lat", "lon", "h", "vn", "ve", "vd", "roll", "pitch", "yaw")
+STATE_NAMES: tuple[str, ...] = (
+    "lat",
+    "lon",
+    "h",
+    "vn",
+    "ve",
+    "vd",
+    "roll",
+    "pitch",
+    "yaw",
+)
 
 
 @njit(cache=True)
-def _rates(lat, h, vn, ve):
-    """(ω_ie^n, ω_en^n) as 6 scalars (thesis eq. 2.31-2.32)."""
-    rn, re = radii_nb(lat)
-    sl, cl = math.sin(lat), math.cos(lat)
-    return (OMEGA_IE * cl, 0.0, -OMEGA_IE * sl,
-            ve / (re + h), -vn / (rn + h), -ve * (sl / cl) / (re + h))  # fmt: skip
-
-
-@njit(cache=True)
-def _accel_terms(lat, h, vn, ve, vd):
-    """g^n − (ω_en^n + 2ω_ie^n) × v^n (m/s²): the non-specific-force part of eq. 2.28."""
-    wie_n, wie_e, wie_d, wen_n, wen_e, wen_d = _rates(lat, h, vn, ve)
+def _rates_accel(sl, cl, rn, re, h, vn, ve, vd):
+    wie_n, wie_e, wie_d = OMEGA_IE * cl, 0.0, -OMEGA_IE * sl
+    wen_n, wen_e, wen_d = ve / (re + h), -vn / (rn + h), -ve * (sl / cl) / (re + h)
     wx = wen_n + 2.0 * wie_n
     wy = wen_e + 2.0 * wie_e
     wz = wen_d + 2.0 * wie_d
-    gn, ge, gd = gravity_ned_nb(lat, h)
-    return (gn - (wy * vd - wz * ve),
-            ge - (wz * vn - wx * vd),
-            gd - (wx * ve - wy * vn))  # fmt: skip
-
-
-@njit(cache=True)
-def _position_update(lat, lon, h, vn0, ve0, vd0, vn1, ve1, vd1, dt):
-    """Trapezoidal position update (Groves 2013 eq. 5.56), thesis eq. 2.27/2.33/2.34."""
-    h1 = h - 0.5 * dt * (vd0 + vd1)
-    rn0, re0 = radii_nb(lat)
-    lat1 = lat + 0.5 * dt * (vn0 / (rn0 + h) + vn1 / (rn0 + h1))
-    rn1, re1 = radii_nb(lat1)
-    lon1 = lon + 0.5 * dt * (ve0 / ((re0 + h) * math.cos(lat))
-                             + ve1 / ((re1 + h1) * math.cos(lat1)))  # fmt: skip
-    return lat1, lon1, h1
+    gn, ge, gd = gravity_ned_sc_nb(sl, cl, re, h)
+    return (
+        wie_n + wen_n,
+        wie_e + wen_e,
+        wie_d + wen_d,
+        gn - (wy * vd - wz * ve),
+        ge - (wz * vn - wx * vd),
+        gd - (wx * ve - wy * vn),
+    )
 
 
 @njit(cache=True)
 def ins_step_scalar(lat, lon, h, vn, ve, vd, roll, pitch, yaw,
                     dvx, dvy, dvz, dthx, dthy, dthz, dt):  # fmt: skip
-    """One INS step on scalars; returns the 9 new states as a tuple (see module docstring)."""
-    q0, q1, q2, q3 = euler_to_quat_nb(roll, pitch, yaw)
+    """One INS step on scalars; returns the 9 new states as a tuple (see module docstring).
 
-    # --- specific-force increment rotated to the mid-interval attitude (Groves eq. 5.84-5.86)
+    sin/cos/RN/RE are evaluated once at each of the three latitudes used (start, mid-interval,
+    end); the results are bit-identical to evaluating them in each helper.
+    """
+    q0, q1, q2, q3 = euler_to_quat_nb(roll, pitch, yaw)
     a2 = dthx * dthx + dthy * dthy + dthz * dthz
     if a2 < 1e-8:
         c1 = 0.5 - a2 / 24.0 + a2 * a2 / 720.0
@@ -117,7 +113,6 @@ def ins_step_scalar(lat, lon, h, vn, ve, vd, roll, pitch, yaw,
         a = math.sqrt(a2)
         c1 = (1.0 - math.cos(a)) / a2
         c2 = (1.0 - math.sin(a) / a) / a2
-    # α × Δv and α × (α × Δv)
     cx = dthy * dvz - dthz * dvy
     cy = dthz * dvx - dthx * dvz
     cz = dthx * dvy - dthy * dvx
@@ -129,41 +124,31 @@ def ins_step_scalar(lat, lon, h, vn, ve, vd, roll, pitch, yaw,
     ubz = dvz + c1 * cz + c2 * ccz
     un_x, un_y, un_z = quat_rotate_nb(q0, q1, q2, q3, ubx, uby, ubz)
     fn_x, fn_y, fn_z = quat_rotate_nb(q0, q1, q2, q3, dvx, dvy, dvz)
-
-    # --- predictor: rates/accel terms at the start of the interval
-    wie_n, wie_e, wie_d, wen_n, wen_e, wen_d = _rates(lat, h, vn, ve)
-    xi_x = (wie_n + wen_n) * dt
-    xi_y = (wie_e + wen_e) * dt
-    xi_z = (wie_d + wen_d) * dt
-    dvn_x = un_x - 0.5 * (xi_y * fn_z - xi_z * fn_y)
-    dvn_y = un_y - 0.5 * (xi_z * fn_x - xi_x * fn_z)
-    dvn_z = un_z - 0.5 * (xi_x * fn_y - xi_y * fn_x)
-    an, ae, ad = _accel_terms(lat, h, vn, ve, vd)
-    vn1 = vn + dvn_x + an * dt
-    ve1 = ve + dvn_y + ae * dt
-    vd1 = vd + dvn_z + ad * dt
-    lat1, lon1, h1 = _position_update(lat, lon, h, vn, ve, vd, vn1, ve1, vd1, dt)
-
-    # --- corrector: mid-interval transport/Earth rate, gravity and Coriolis (one pass)
+    s0, c0, rn0, re0 = geo_nb(lat)
+    # predictor
+    tn, te, td, an, ae, ad = _rates_accel(s0, c0, rn0, re0, h, vn, ve, vd)
+    xi_x, xi_y, xi_z = tn * dt, te * dt, td * dt
+    vn1 = vn + (un_x - 0.5 * (xi_y * fn_z - xi_z * fn_y)) + an * dt
+    ve1 = ve + (un_y - 0.5 * (xi_z * fn_x - xi_x * fn_z)) + ae * dt
+    vd1 = vd + (un_z - 0.5 * (xi_x * fn_y - xi_y * fn_x)) + ad * dt
+    h1 = h - 0.5 * dt * (vd + vd1)
+    lat1 = lat + 0.5 * dt * (vn / (rn0 + h) + vn1 / (rn0 + h1))
+    # corrector
     latm = 0.5 * (lat + lat1)
     hm = 0.5 * (h + h1)
     vnm = 0.5 * (vn + vn1)
     vem = 0.5 * (ve + ve1)
     vdm = 0.5 * (vd + vd1)
-    wie_n, wie_e, wie_d, wen_n, wen_e, wen_d = _rates(latm, hm, vnm, vem)
-    xi_x = (wie_n + wen_n) * dt
-    xi_y = (wie_e + wen_e) * dt
-    xi_z = (wie_d + wen_d) * dt
-    dvn_x = un_x - 0.5 * (xi_y * fn_z - xi_z * fn_y)
-    dvn_y = un_y - 0.5 * (xi_z * fn_x - xi_x * fn_z)
-    dvn_z = un_z - 0.5 * (xi_x * fn_y - xi_y * fn_x)
-    an, ae, ad = _accel_terms(latm, hm, vnm, vem, vdm)
-    vn1 = vn + dvn_x + an * dt
-    ve1 = ve + dvn_y + ae * dt
-    vd1 = vd + dvn_z + ad * dt
-    lat1, lon1, h1 = _position_update(lat, lon, h, vn, ve, vd, vn1, ve1, vd1, dt)
-
-    # --- attitude: q(+) = q(-ξ) ⊗ q(-) ⊗ q(α)  (Groves eq. 5.75-5.77)
+    sm, cm, rnm, rem = geo_nb(latm)
+    tn, te, td, an, ae, ad = _rates_accel(sm, cm, rnm, rem, hm, vnm, vem, vdm)
+    xi_x, xi_y, xi_z = tn * dt, te * dt, td * dt
+    vn1 = vn + (un_x - 0.5 * (xi_y * fn_z - xi_z * fn_y)) + an * dt
+    ve1 = ve + (un_y - 0.5 * (xi_z * fn_x - xi_x * fn_z)) + ae * dt
+    vd1 = vd + (un_z - 0.5 * (xi_x * fn_y - xi_y * fn_x)) + ad * dt
+    h1 = h - 0.5 * dt * (vd + vd1)
+    lat1 = lat + 0.5 * dt * (vn / (rn0 + h) + vn1 / (rn0 + h1))
+    s1, c1_, rn1, re1 = geo_nb(lat1)
+    lon1 = lon + 0.5 * dt * (ve / ((re0 + h) * c0) + ve1 / ((re1 + h1) * c1_))
     b0, b1, b2, b3 = rotvec_to_quat_nb(dthx, dthy, dthz)
     r0, r1, r2, r3 = quat_mult_nb(q0, q1, q2, q3, b0, b1, b2, b3)
     n0, n1, n2, n3 = rotvec_to_quat_nb(-xi_x, -xi_y, -xi_z)
