@@ -97,6 +97,22 @@ def _rates_accel(sl, cl, rn, re, h, vn, ve, vd):
 
 
 @njit(cache=True)
+def _rates(lat, h, vn, ve):
+    """(ω_ie^n, ω_en^n) as 6 scalars (thesis eq. 2.31-2.32); used by the GPS/INS Jacobian."""
+    sl, cl, rn, re = geo_nb(lat)
+    return (OMEGA_IE * cl, 0.0, -OMEGA_IE * sl,
+            ve / (re + h), -vn / (rn + h), -ve * (sl / cl) / (re + h))  # fmt: skip
+
+
+@njit(cache=True)
+def _accel_terms(lat, h, vn, ve, vd):
+    """g^n − (ω_en^n + 2ω_ie^n) × v^n (m/s²): the non-specific-force part of eq. 2.28."""
+    sl, cl, rn, re = geo_nb(lat)
+    r = _rates_accel(sl, cl, rn, re, h, vn, ve, vd)
+    return r[3], r[4], r[5]
+
+
+@njit(cache=True)
 def ins_step_scalar(lat, lon, h, vn, ve, vd, roll, pitch, yaw,
                     dvx, dvy, dvz, dthx, dthy, dthz, dt):  # fmt: skip
     """One INS step on scalars; returns the 9 new states as a tuple (see module docstring).

@@ -87,7 +87,12 @@ class Settings:
     duration_s: float | None = None
     window: tuple[float | None, float | None] = (None, None)
     sensors_json: str = "{}"
-    sigma: tuple[float, float, float] = (1e-3, 2.0, 0.0)
+    #: Merwe (α, β, κ). α = 0.5, not filterpy's 1e-3: at 1e-3 the central weight is
+    #: W0 ≈ −1e6, which multiplies the ulps of lat/lon (absolute radians) so that the 300 s
+    #: horizontal drift carries ±0.5 m of pure round-off (a 1-ulp change of x0 moves it);
+    #: at 0.5, W0 = −3. The drifts at α = 1e-3, 0.1, 0.5, 1 agree to 3 figures otherwise
+    #: (industrial and tactical, 3 seeds, baseline and airspeed_altimeter, measured).
+    sigma: tuple[float, float, float] = (0.5, 2.0, 0.0)
 
     @property
     def sensors(self) -> dict:

@@ -16,6 +16,7 @@ A study file::
       r_scale: [1.0]                  # multiplies the filter's R
     vdm: {mode: random_sign, subset: null}
     tuning: man-sim                   # or thesis (Table 4.1)
+    sigma: {alpha: 0.5, beta: 2, kappa: 0}   # Merwe sigma points
     duration_s: null                  # override the sorties' length (short CI sorties)
     window: {start_s: null, end_s: null}   # evaluation window (default outage/start → end)
     sensors: {}                       # SensorConfig overrides (pitot, vanes, baro, gps ...)
@@ -104,9 +105,10 @@ class Outputs(Strict):
 
 
 class Sigma(Strict):
-    """Merwe scaled sigma-point parameters (filterpy's names)."""
+    """Merwe scaled sigma-point parameters (filterpy's names); α = 0.5 by default, see
+    :class:`man_sim.study.pipeline.Settings` for why not filterpy's 1e-3."""
 
-    alpha: Annotated[float, Field(gt=0, le=1)] = 1e-3
+    alpha: Annotated[float, Field(gt=0, le=1)] = 0.5
     beta: float = 2.0
     kappa: float = 0.0
 
