@@ -33,8 +33,16 @@ TWO_PI = 2.0 * math.pi
 # =============================================================================================
 @njit(cache=True)
 def wrap_pi_nb(a):
-    """Wrap an angle to [-π, π)."""
-    return (a + math.pi) % TWO_PI - math.pi
+    """Wrap an angle to [-π, π) as ``(a + π) mod 2π − π`` (in-range values are rounded to the
+    spacing of π, and a = π → −π).
+
+    Bit-identical to that expression for every input, NaN and ±inf included: when
+    t = a + π already lies in [0, 2π) the float modulo returns t exactly (C fmod is exact and
+    Python's sign fix-up does not fire), so the fmod is skipped on that, the common, path."""
+    t = a + math.pi
+    if t >= 0.0 and t < TWO_PI:
+        return t - math.pi
+    return t % TWO_PI - math.pi
 
 
 @njit(cache=True)

@@ -44,14 +44,22 @@ import numpy as np
 from numba import njit
 
 from man_sim.airframe import Airframe
-from man_sim.attitude import euler_to_dcm_nb, wrap_pi_nb
-from man_sim.earth import OMEGA_IE, gravity_ned_nb, radii_nb
+from man_sim.attitude import wrap_pi_nb
+from man_sim.earth import OMEGA_IE, geo_nb, gravity_ned_sc_nb
 
 
 @njit(cache=True)
 def aero_hat_nb(cv, pv, qbar, alpha, beta, phat, qhat, rhat, de, da, dr):
     """Aerodynamic force (X, Y, Z) N and moment (L, M, N) N·m from q̄ (Pa) and the
     *nondimensional* rates p̂ = b p/(2V), q̂ = c q/(2V), r̂ = b r/(2V) (see :func:`aero_nb`)."""
+    return aero_hat_cs_nb(
+        cv, pv, qbar, alpha, beta, math.cos(alpha), math.sin(alpha), phat, qhat, rhat, de, da, dr
+    )
+
+
+@njit(cache=True)
+def aero_hat_cs_nb(cv, pv, qbar, alpha, beta, ca, sa, phat, qhat, rhat, de, da, dr):
+    """:func:`aero_hat_nb` with cos α, sin α given (the VDM has them from u, w without trig)."""
     S, b, c = pv[1], pv[2], pv[3]
     CL = cv[0] + cv[1] * alpha + cv[2] * qhat + cv[3] * de
     CD = cv[4] + cv[5] * alpha + cv[6] * qhat + cv[7] * de
@@ -59,7 +67,6 @@ def aero_hat_nb(cv, pv, qbar, alpha, beta, phat, qhat, rhat, de, da, dr):
     Cl = cv[14] + cv[15] * beta + cv[16] * phat + cv[17] * rhat + cv[18] * da + cv[19] * dr
     Cm = cv[20] + cv[21] * alpha + cv[22] * qhat + cv[23] * de
     Cn = cv[24] + cv[25] * beta + cv[26] * phat + cv[27] * rhat + cv[28] * da + cv[29] * dr
-    ca, sa = math.cos(alpha), math.sin(alpha)
     qs = qbar * S
     return (
         qs * (-CD * ca + CL * sa),
@@ -130,9 +137,14 @@ def vdm_deriv_nb(x, ctrl, rho, wind, cv, pv, J, Jinv, d):
     """
     lat, h = x[0], x[2]
     vn, ve, vd = x[3], x[4], x[5]
-    phi, th = x[6], x[7]
     wx, wy, wz = x[9], x[10], x[11]
-    c00, c01, c02, c10, c11, c12, c20, c21, c22 = euler_to_dcm_nb(phi, th, x[8])
+    # C_b^n as euler_to_dcm_nb (same expressions), keeping sin/cos of φ, θ for the kinematics
+    sr, cr = math.sin(x[6]), math.cos(x[6])
+    sp, cp = math.sin(x[7]), math.cos(x[7])
+    sy, cy = math.sin(x[8]), math.cos(x[8])
+    c00, c01, c02 = cp * cy, -cr * sy + sr * sp * cy, sr * sy + cr * sp * cy
+    c10, c11, c12 = cp * sy, cr * cy + sr * sp * sy, -sr * cy + cr * sp * sy
+    c20, c21, c22 = -sp, sr * cp, cr * cp
     # air-relative velocity in body axes: C_n^b (v - w)
     an, ae, ad = vn - wind[0], ve - wind[1], vd - wind[2]
     u = c00 * an + c10 * ae + c20 * ad
@@ -141,40 +153,57 @@ def vdm_deriv_nb(x, ctrl, rho, wind, cv, pv, J, Jinv, d):
     V = math.sqrt(u * u + v * v + w * w)
     alpha = math.atan2(w, u)
     beta = math.asin(v / V) if V > 1e-9 else 0.0
-    # Earth and transport rates (thesis eq. 2.31-2.32)
-    rn, re = radii_nb(lat)
-    sl, cl = math.sin(lat), math.cos(lat)
+    # cos α, sin α of α = atan2(w, u) without trig (atan2's signed-zero cases by trig)
+    ruw = math.sqrt(u * u + w * w)
+    if ruw > 0.0:
+        ca, sa = u / ruw, w / ruw
+    else:
+        ca, sa = math.cos(alpha), math.sin(alpha)
+    # Earth and transport rates (thesis eq. 2.31-2.32); sin/cos L and radii once
+    sl, cl, rn, re = geo_nb(lat)
+    reh, rnh = re + h, rn + h
     wie_n, wie_d = OMEGA_IE * cl, -OMEGA_IE * sl
-    wen_n = ve / (re + h)
-    wen_e = -vn / (rn + h)
-    wen_d = -ve * (sl / cl) / (re + h)
+    wen_n = ve / reh
+    lat_dot = vn / rnh
+    wen_e = -lat_dot
+    wen_d = -ve * (sl / cl) / reh
     # ω_eb^b = ω_ib^b - C_n^b ω_ie^n (aerodynamic rates; turbulence rates unknown -> 0)
     pa = wx - (c00 * wie_n + c20 * wie_d)
     qa = wy - (c01 * wie_n + c21 * wie_d)
     ra = wz - (c02 * wie_n + c22 * wie_d)
-    X, Y, Z, L, M, N = aero_nb(cv, pv, V, alpha, beta, pa, qa, ra, ctrl[0], ctrl[1], ctrl[2], rho)
+    # aero_nb with the cos/sin of α above
+    b, c = pv[2], pv[3]
+    if V > 0.05:
+        c2v = c / (2.0 * V)
+        b2v = b / (2.0 * V)
+    else:
+        c2v = 0.0
+        b2v = 0.0
+    X, Y, Z, L, M, N = aero_hat_cs_nb(
+        cv, pv, 0.5 * rho * V * V, alpha, beta, ca, sa, b2v * pa, c2v * qa, b2v * ra,
+        ctrl[0], ctrl[1], ctrl[2],
+    )  # fmt: skip
     X += thrust_nb(pv, V, ctrl[3], rho)
     m = pv[0]
     fx, fy, fz = X / m, Y / m, Z / m
-    gn, ge, gd = gravity_ned_nb(lat, h)
+    gn, ge, gd = gravity_ned_sc_nb(sl, cl, re, h)
     ox, oy, oz = wen_n + 2.0 * wie_n, wen_e, wen_d + 2.0 * wie_d
     d[3] = c00 * fx + c01 * fy + c02 * fz + gn - (oy * vd - oz * ve)
     d[4] = c10 * fx + c11 * fy + c12 * fz + ge - (oz * vn - ox * vd)
     d[5] = c20 * fx + c21 * fy + c22 * fz + gd - (ox * ve - oy * vn)
     # position (eq. 2.27)
-    d[0] = vn / (rn + h)
-    d[1] = ve / ((re + h) * cl)
+    d[0] = lat_dot
+    d[1] = ve / (reh * cl)
     d[2] = -vd
-    # Euler kinematics (eq. 2.29) with ω_nb = ω_ib - C_n^b (ω_ie + ω_en)
+    # Euler kinematics (eq. 2.29) with ω_nb = ω_ib - C_n^b (ω_ie + ω_en); tan θ = sin θ / cos θ
     tn, te, td = wie_n + wen_n, wen_e, wie_d + wen_d
     bp = wx - (c00 * tn + c10 * te + c20 * td)
     bq = wy - (c01 * tn + c11 * te + c21 * td)
     br = wz - (c02 * tn + c12 * te + c22 * td)
-    sr, cr = math.sin(phi), math.cos(phi)
-    tp = math.tan(th)
-    d[6] = bp + (sr * bq + cr * br) * tp
+    e = sr * bq + cr * br
+    d[6] = bp + e * (sp / cp)
     d[7] = cr * bq - sr * br
-    d[8] = (sr * bq + cr * br) / math.cos(th)
+    d[8] = e / cp
     # J ω̇ = M - ω × Jω
     h0 = J[0, 0] * wx + J[0, 1] * wy + J[0, 2] * wz
     h1 = J[1, 0] * wx + J[1, 1] * wy + J[1, 2] * wz
