@@ -19,6 +19,16 @@ class Strict(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True)
 
 
+def find_file(path: str | Path, folder: Path, what: str) -> Path:
+    """``path`` as given, else in ``folder`` (with or without ``.yaml``); a ConfigError naming
+    ``what`` (e.g. "scenario") if none exists."""
+    p = Path(path)
+    for c in (p, folder / p, folder / f"{p}.yaml"):
+        if c.is_file():
+            return c
+    raise ConfigError(path, "", f"no such {what} file (looked as given and in {folder.name}/)")
+
+
 def read_yaml(path: str | Path) -> Any:
     """Parse a YAML file; a missing file or malformed YAML becomes a :class:`ConfigError`."""
     path = Path(path)

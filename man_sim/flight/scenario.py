@@ -13,7 +13,7 @@ from typing import Annotated, Literal
 from pydantic import Field, model_validator
 
 from man_sim import AIRCRAFT_DIR, SCENARIO_DIR
-from man_sim.config import Strict, load
+from man_sim.config import Strict, find_file, load
 from man_sim.errors import ConfigError
 
 Pos = Annotated[float, Field(gt=0)]
@@ -205,11 +205,7 @@ class Scenario(Strict):
 
 def find_scenario(path: str | Path) -> Path:
     """A scenario path as given, else under ``scenarios/`` (with or without ``.yaml``)."""
-    p = Path(path)
-    for c in (p, SCENARIO_DIR / p, SCENARIO_DIR / f"{p}.yaml"):
-        if c.is_file():
-            return c
-    raise ConfigError(path, "", "no such scenario file")
+    return find_file(path, SCENARIO_DIR, "scenario")
 
 
 def load_scenario(path: str | Path) -> tuple[Scenario, Path]:

@@ -38,7 +38,7 @@ from typing import Annotated, Literal
 from pydantic import Field, field_validator
 
 from man_sim import ROOT
-from man_sim.config import Strict, read_yaml, validate
+from man_sim.config import Strict, find_file, read_yaml, validate
 from man_sim.errors import ConfigError
 from man_sim.study.pipeline import ARCHITECTURES, WINDS, RunKey, Settings
 
@@ -169,11 +169,7 @@ class Study(Strict):
 
 def find_study(path: str | Path) -> Path:
     """A study file as given, else in ``studies/`` (with or without ``.yaml``)."""
-    p = Path(path)
-    for c in (p, STUDY_DIR / p, STUDY_DIR / f"{p}.yaml"):
-        if c.is_file():
-            return c
-    raise ConfigError(path, "", "no such study file (looked as given and in studies/)")
+    return find_file(path, STUDY_DIR, "study")
 
 
 def load_study(path: str | Path) -> tuple[Study, Path]:
