@@ -93,8 +93,10 @@ def _main(args) -> int:
                 resume=args.resume is not None, verbose=verbose)  # fmt: skip
     if not args.quiet:
         print(f"wrote {out}/report.md")
-        md = sorted((out / "tables").glob("*.md"))
-        if md:
+        md = sorted(
+            (out / "tables").glob("*.md"), key=lambda f: ("vel_drift" not in f.name, f.name)
+        )
+        if md:  # the headline: velocity drift by grade (or by VDM error)
             print(md[0].read_text())
     return 0
 
