@@ -13,11 +13,12 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from man_sim.flight.paths import Follower, build, wrap
+from man_sim.flight.paths import Follower, build
 from man_sim.flight.scenario import Scenario
 
 G0 = 9.80665
-NORM = 1.0 / math.radians(25.0)  # surface angle (rad) -> normalised command (±25 deg travel)
+NORM = 1.0 / math.radians(25.0)
+_TWO_PI = 2 * math.pi  # surface angle (rad) -> normalised command (±25 deg travel)
 
 
 @dataclass(order=True, frozen=True)
@@ -87,26 +88,36 @@ class Guidance:
         self.follower = Follower(
             build(sc.path), ap.path_gain, ap.orbit_gain, math.radians(ap.chi_inf_deg)
         )
+        self.course = self.follower.course
         self.k_chi = ap.course_gain
         self.max_bank = math.radians(ap.max_bank_deg)
         self.modes = {"man/mode/bank": 0.0, "man/mode/bank-rad": 0.0,
                       "man/mode/heading": 0.0, "man/mode/heading-rad": 0.0}  # fmt: skip
+        self._bank_hold = self._heading_hold = 0.0  # modes["man/mode/bank"], [".../heading"]
 
     def handles(self, prop: str) -> bool:
         return prop in self.modes
 
     def set(self, prop: str, value: float) -> None:
         self.modes[prop] = value
+        self._bank_hold = self.modes["man/mode/bank"]
+        self._heading_hold = self.modes["man/mode/heading"]
 
     def bank_command(self, n: float, e: float, vn: float, ve: float) -> float:
-        """Bank command (rad) from position (m, local NE) and ground velocity (m/s)."""
-        if self.modes["man/mode/bank"]:
+        """Bank command (rad) from position (m, local NE) and ground velocity (m/s), limited
+        to ±``max_bank``."""
+        if self._bank_hold:
             return self.modes["man/mode/bank-rad"]
         chi = math.atan2(ve, vn)
         vg2 = vn * vn + ve * ve
-        if self.modes["man/mode/heading"]:
+        if self._heading_hold:
             chi_c, curv = self.modes["man/mode/heading-rad"], 0.0
         else:
-            chi_c, curv = self.follower.course(n, e)
-        phi = self.k_chi * wrap(chi_c - chi) + math.atan(vg2 * curv / G0)
-        return max(-self.max_bank, min(self.max_bank, phi))
+            chi_c, curv = self.course(n, e)
+        # k_χ·wrap(χ_c − χ) + atan(V²κ/g), wrap inlined (see paths.wrap)
+        err = (chi_c - chi + math.pi) % _TWO_PI - math.pi
+        phi = self.k_chi * err + math.atan(vg2 * curv / G0)
+        # max(-limit, min(limit, phi)), spelt out (the builtins cost more than the guidance)
+        lim = self.max_bank
+        phi = phi if phi < lim else lim
+        return phi if phi > -lim else -lim

@@ -94,6 +94,10 @@ def build(path: GroundPath) -> list[Line | Arc]:
     raise ValueError(path.type)
 
 
+_TWO_PI = 2 * math.pi
+_HALF_PI = math.pi / 2
+
+
 class Follower:
     """Path manager and vector-field follower producing a commanded course (rad)."""
 
@@ -103,6 +107,15 @@ class Follower:
         self.k_line, self.k_orbit, self.chi_inf = k_line, k_orbit, chi_inf
         self._swept = 0.0
         self._last_ang: float | None = None
+        # per segment, what course() needs (evaluated once: the guidance runs at 20 Hz)
+        self._loop = len(segments) > 1
+        self._gain = chi_inf * (2 / math.pi)
+        self._geo = [
+            (True, s.n0, s.e0, s.n1, s.e1, s.course, math.cos(s.course), math.sin(s.course))
+            if isinstance(s, Line)
+            else (False, s.cn, s.ce, s.radius, s.lam, s.sweep, s.lam / s.radius, 0.0)
+            for s in segments
+        ]
 
     @property
     def segment(self) -> Line | Arc:
@@ -114,27 +127,23 @@ class Follower:
         self._last_ang = None
 
     def course(self, n: float, e: float) -> tuple[float, float]:
-        """Commanded course (rad) and a bank feed-forward sign/radius term (0 on lines)."""
-        seg = self.segs[self.i]
-        if isinstance(seg, Line):
-            chi_q = seg.course
+        """Commanded course (rad) and the curvature feed-forward term ``λ/R`` (0 on lines)."""
+        line, a0, a1, a2, a3, a4, a5, a6 = self._geo[self.i]
+        if line:  # a0..a6 = n0, e0, n1, e1, χ_q, cos χ_q, sin χ_q
             # passed the end half-plane?
-            if (n - seg.n1) * math.cos(chi_q) + (e - seg.e1) * math.sin(chi_q) >= 0 and len(
-                self.segs
-            ) > 1:
+            if (n - a2) * a5 + (e - a3) * a6 >= 0 and self._loop:
                 self._advance()
                 return self.course(n, e)
-            e_py = -math.sin(chi_q) * (n - seg.n0) + math.cos(chi_q) * (e - seg.e0)
-            return chi_q - self.chi_inf * (2 / math.pi) * math.atan(self.k_line * e_py), 0.0
-        d = math.hypot(n - seg.cn, e - seg.ce)
-        ang = math.atan2(e - seg.ce, n - seg.cn)
+            e_py = -a6 * (n - a0) + a5 * (e - a1)
+            return a4 - self._gain * math.atan(self.k_line * e_py), 0.0
+        # arc: a0..a5 = centre n, e, radius R, direction λ, sweep, λ/R
+        d = math.hypot(n - a0, e - a1)
+        ang = math.atan2(e - a1, n - a0)
         if self._last_ang is not None:
-            self._swept += seg.lam * wrap(ang - self._last_ang)
+            self._swept += a3 * ((ang - self._last_ang + math.pi) % _TWO_PI - math.pi)
         self._last_ang = ang
-        if self._swept >= seg.sweep:
+        if self._swept >= a4:
             self._advance()
             return self.course(n, e)
-        chi_c = ang + seg.lam * (
-            math.pi / 2 + math.atan(self.k_orbit * (d - seg.radius) / seg.radius)
-        )
-        return chi_c, seg.lam / seg.radius
+        chi_c = ang + a3 * (_HALF_PI + math.atan(self.k_orbit * (d - a2) / a2))
+        return chi_c, a5

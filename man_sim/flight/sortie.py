@@ -14,7 +14,9 @@ the flight ends early with ``status`` ``crashed`` (ground contact) or ``nan``.
 from __future__ import annotations
 
 import math
+import struct
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -25,7 +27,7 @@ from man_sim.earth import radii
 from man_sim.flight.autopilot import Guidance, compile_script
 from man_sim.flight.fdm import FT, KT, LBF, PSF, RANKINE, SLUG, SLUG_FT3, make_fdm
 from man_sim.flight.scenario import Scenario
-from man_sim.flight.wind import W20_KT, dryden_series, gust_factor
+from man_sim.flight.wind import W20_KT, dryden_series, gust_factor, wind_constants, wind_ned
 from man_sim.truth import COLUMNS, Truth
 
 # JSBSim properties read at every log instant, in order, with their SI scale
@@ -36,13 +38,14 @@ _LOG = (
     ("velocities/p-rad_sec", 1.0), ("velocities/q-rad_sec", 1.0), ("velocities/r-rad_sec", 1.0),
     ("velocities/vt-fps", FT), ("aero/alpha-rad", 1.0), ("aero/beta-rad", 1.0),
     ("atmosphere/P-psf", PSF), ("atmosphere/rho-slugs_ft3", SLUG_FT3), ("atmosphere/T-R", RANKINE),
-    ("position/h-agl-ft", FT),
     ("fcs/elevator-pos-rad", 1.0), ("fcs/aileron-pos-rad", 1.0), ("fcs/rudder-pos-rad", 1.0),
     ("fcs/throttle-pos-norm", 1.0),
 )  # fmt: skip
 _LOG_NAMES = ("lat", "lon", "h", "vn", "ve", "vd", "roll", "pitch", "yaw", "p", "q", "r",
-              "tas", "alpha", "beta", "p_static", "rho", "temp", "h_agl",
+              "tas", "alpha", "beta", "p_static", "rho", "temp",
               "de", "da", "dr", "throttle")  # fmt: skip
+# h_agl is not read: JSBSim's position/h-agl-ft (FGDefaultGroundCallback::GetAGLevel) is
+# geod-alt-ft minus the terrain elevation, computed here the same way (bit for bit)
 # sampled at every JSBSim step: non-gravitational force (lbf) and inertial body rates (rad/s)
 _SUB = ("forces/fbx-total-lbs", "forces/fby-total-lbs", "forces/fbz-total-lbs",
         "velocities/pi-rad_sec", "velocities/qi-rad_sec", "velocities/ri-rad_sec")  # fmt: skip
@@ -71,15 +74,21 @@ class WindField:
         self._hmin = max(self.z0 * 1.01, 1.0)
         self._inv_ln20 = 1.0 / math.log(20.0 / self.z0)
         tb = w.turbulence
-        self.turb = None
+        self.turb: np.ndarray | None = None
         if self.on and tb.enabled:
             w20t = tb.w20_mps if tb.w20_mps is not None else W20_KT[tb.intensity] * KT
             series = dryden_series(n_log + 1, dt_log, sc.autopilot.airspeed_mps,
                                    sc.autopilot.h_agl_m, w20t, span_m,
                                    seeds.rng(seed, "turbulence"))  # fmt: skip
             ramp = np.minimum(1.0, np.arange(n_log + 1) * dt_log / RAMP_S)[:, None]
-            self.turb = (series * ramp).tolist()
-        self.gusts = list(w.gusts) if self.on else []
+            self.turb = series * ramp  # (n_log + 1, 6) body [u, v, w, p, q, r], faded in
+        self.dt = dt_log
+        # discrete gusts: (start s, hold m, shape, [(axis, amplitude m/s, length m) if nonzero])
+        self.gusts = [
+            (g.start_s, g.hold_m, g.shape,
+             [(ax, g.amplitude_mps[ax], g.length_m[ax]) for ax in range(3) if g.amplitude_mps[ax]])
+            for g in (w.gusts if self.on else [])
+        ]  # fmt: skip
         self.gx = [0.0] * len(self.gusts)
 
     def steady_ned(self, h_agl: float) -> tuple[float, float]:
@@ -94,28 +103,70 @@ class WindField:
             s = self.w20
         return s * self.un, s * self.ue
 
-    def body_gust(self, k: int, t: float, tas: float, dt: float) -> list[float]:
-        """Turbulence + discrete gusts in body axes [u, v, w] (m/s) and turbulence rates."""
-        if self.turb is not None:
-            # (faded in over the first RAMP_S seconds so that the trimmed start does not see
-            # a step in the air mass)
-            u, v, w, p, q, r = self.turb[k]
-        else:
-            u = v = w = p = q = r = 0.0
-        for i, g in enumerate(self.gusts):
-            if t >= g.start_s:
-                self.gx[i] += tas * dt
-                for ax in range(3):
-                    a = g.amplitude_mps[ax]
-                    if a:
-                        f = gust_factor(self.gx[i], g.length_m[ax], g.hold_m, g.shape)
-                        if ax == 0:
-                            u += a * f
-                        elif ax == 1:
-                            v += a * f
-                        else:
-                            w += a * f
-        return [u, v, w, p, q, r]
+    def writer(self, setters, i_tas: int, i_att: int):
+        """Bind the wind to JSBSim: returns ``apply(k, row, h_agl_ft)`` which, from the log
+        row read at instant ``k`` (JSBSim units, ``row[i_tas]`` TAS ft/s, ``row[i_att:i_att+3]``
+        φ θ ψ) and the height there, writes the wind for the interval that starts there
+        through ``setters`` (``_WIND_W``: steady north/east + shear, body turbulence and
+        gusts rotated to NED with the attitude at ``k``, all ft/s; turbulence rates rad/s)
+        and returns the total wind ``[wn, we, wd]`` (m/s).
+
+        Per log instant, so written flat for speed: the shear is :meth:`steady_ned`, the
+        gusts the 1−cos of :func:`~man_sim.flight.wind.gust_factor` in distance flown."""
+        s_wn, s_we, s_gn, s_ge, s_gd, s_p, s_q, s_r = setters
+        consts = wind_constants(self.w20, self.un, self.ue, self.shear, self.z0)
+        i_att1, i_att2 = i_att + 1, i_att + 2
+        turb = self.turb.tolist() if self.turb is not None else None
+        gusts, gx, dt = self.gusts, self.gx, self.dt
+        calm = (0.0,) * 6
+
+        def apply(k: int, row: list[float], h_agl_ft: float) -> list[float]:
+            u, v, w, p, q, r = turb[k] if turb is not None else calm
+            if gusts:
+                t = k * dt
+                tas = row[i_tas] * FT
+                for i, (start, hold, shape, axes) in enumerate(gusts):
+                    if t >= start:
+                        gx[i] += tas * dt
+                        for ax, a, d in axes:
+                            f = gust_factor(gx[i], d, hold, shape)
+                            if ax == 0:
+                                u += a * f
+                            elif ax == 1:
+                                v += a * f
+                            else:
+                                w += a * f
+            wn, we, gn, ge, gd, *total = wind_ned(
+                u, v, w, row[i_att], row[i_att1], row[i_att2], h_agl_ft, consts
+            )
+            s_wn(wn)
+            s_we(we)
+            s_gn(gn)
+            s_ge(ge)
+            s_gd(gd)
+            s_p(p)
+            s_q(q)
+            s_r(r)
+            return total
+
+        return apply
+
+
+def _doubles(values: list[float]) -> np.ndarray:
+    """A list of Python floats as a float64 array (``struct`` packs them at ~¼ the cost of
+    ``np.array`` on a flat list)."""
+    return np.frombuffer(struct.pack(f"{len(values)}d", *values), dtype=np.float64)
+
+
+def _reader(getters) -> Callable[[], list[float]]:
+    """``read()`` returning ``[g() for g in getters]`` with the loop unrolled into one call
+    expression over local names: the cheapest way to read a batch of property nodes from
+    Python (the JSBSim bindings have no vector read), about half the cost of the loop."""
+    names = [f"g{i}" for i in range(len(getters))]
+    src = f"def read({', '.join(f'{n}={n}' for n in names)}):\n    return [{', '.join(f'{n}()' for n in names)}]\n"
+    ns = dict(zip(names, getters, strict=True))
+    exec(src, ns)  # noqa: S102 (source built from the names above only)
+    return ns["read"]
 
 
 def fly(sc: Scenario, seed: int | np.random.SeedSequence, xml: Path,
@@ -145,7 +196,7 @@ def fly(sc: Scenario, seed: int | np.random.SeedSequence, xml: Path,
 
     fdm["ic/lat-geod-rad"] = lat0 + ini.north_m / mperlat
     fdm["ic/long-gc-rad"] = lon0 + ini.east_m / mperlon
-    fdm["ic/terrain-elevation-ft"] = h0 / FT
+    fdm["ic/terrain-elevation-ft"] = fdm["ap/terrain-elevation-ft"] = h0 / FT
     fdm["ic/h-agl-ft"] = ini.h_agl_m / FT
     wn0, we0 = wind.steady_ned(ini.h_agl_m)
     fdm["ic/vw-north-fps"], fdm["ic/vw-east-fps"] = wn0 / FT, we0 / FT
@@ -169,134 +220,143 @@ def fly(sc: Scenario, seed: int | np.random.SeedSequence, xml: Path,
     mass = fdm["inertia/mass-slugs"] * SLUG
 
     pm = fdm.get_property_manager()
-    get_log = [pm.get_node(p).get_double_value for p, _ in _LOG]
-    get_sub = [pm.get_node(p).get_double_value for p in _SUB]
-    set_w = [pm.get_node(p).set_double_value for p in _WIND_W]
+    get_sub = tuple(pm.get_node(p).get_double_value for p in _SUB)
+    # at log instants one read covers the per-step sample and the state: row = sub + log values
+    get_all = get_sub + tuple(pm.get_node(p).get_double_value for p, _ in _LOG)
+    nsub, ncol = len(get_sub), len(get_all)
+    set_wind = tuple(pm.get_node(p).set_double_value for p in _WIND_W)
     set_roll = pm.get_node("ap/roll-cmd-rad").set_double_value
     events = compile_script(sc)
     guid = Guidance(sc)
-    ev_i, n_ev = 0, len(events)
+    bank_command = guid.bank_command
     g_every = max(1, int(round(sc.log_rate_hz / ap.guidance_hz)))
     run = fdm.run
+    I_LAT, I_LON, I_ALT, I_TAS, I_VN, I_VE, I_PHI = (
+        nsub + _LOG_NAMES.index(c) for c in ("lat", "lon", "h", "tas", "vn", "ve", "roll")
+    )
+    terrain_ft = h0 / FT  # exactly what JSBSim holds (ic/terrain-elevation-ft)
+    h_floor = 0.3 / FT
 
-    # at log instants one read covers the per-step sample and the state: row = sub + log values
-    get_all = get_sub + get_log
-    nsub = len(get_sub)
-    rows: list[list[float]] = [[fn() for fn in get_all]]
-    subs: list[list[float]] = []  # per-step samples between log instants
+    # flat buffers of plain floats (no per-row objects), packed into arrays once at the end
+    read_sub, read_all = _reader(get_sub), _reader(get_all)
+    row = read_all()
+    log_buf: list[float] = list(row)  # ncol values per log instant
+    sub_buf: list[float] = []  # nsub values per sub-step between log instants
+    wind_buf: list[float] = [wn0, we0, 0.0]  # wind applied over the interval ending there
+    log_add, sub_add, wind_add = log_buf.extend, sub_buf.extend, wind_buf.extend
     cur_wind = [wn0, we0, 0.0]
-    winds: list[tuple[float, float, float]] = [(wn0, we0, 0.0)]
-    turb_rates: list[tuple[float, float, float]] = []
-    next_ev = events[0].step if events else -1
-    step = 0
-    I_H, I_TAS, I_VN, I_VE = (nsub + _LOG_NAMES.index(c) for c in ("h_agl", "tas", "vn", "ve"))
 
-    def apply_events(step: int) -> int:
+    # script events: an event at step s is applied just before the s-th fdm.run() (steps
+    # counted from 1; one at step 0 with the first); only the log intervals that hold one
+    # are stepped through the event check
+    ev_steps = [max(e_.step, 1) for e_ in events]
+    ev_i, n_ev = 0, len(events)
+
+    def interval_of(i: int) -> int:  # log interval k holds the steps (k-1)·sub+1 … k·sub
+        return (ev_steps[i] + sub - 1) // sub if i < n_ev else -1
+
+    ev_k = interval_of(0)
+
+    def step_with_events(k: int) -> None:
         nonlocal ev_i
-        while ev_i < n_ev and events[ev_i].step <= step:
-            e_ = events[ev_i]
-            if guid.handles(e_.prop):
-                guid.set(e_.prop, e_.value)
-            else:
-                fdm[e_.prop] = e_.value
-            ev_i += 1
-        return events[ev_i].step if ev_i < n_ev else -1
+        for step in range((k - 1) * sub + 1, k * sub + 1):
+            while ev_i < n_ev and ev_steps[ev_i] <= step:
+                e_ = events[ev_i]
+                if guid.handles(e_.prop):
+                    guid.set(e_.prop, e_.value)
+                else:
+                    fdm[e_.prop] = e_.value
+                ev_i += 1
+            run()
+            if step < k * sub:
+                sub_add(read_sub())
 
-    def apply_wind(k: int, row: list[float]) -> None:
-        phi, th, psi = row[nsub + 6], row[nsub + 7], row[nsub + 8]
-        wn, we = wind.steady_ned(row[I_H] * FT)
-        u, v, w, p, q, r = wind.body_gust(k, k * dt_log, row[I_TAS] * FT, dt_log)
-        cph, sph, cth, sth, cps, sps = (math.cos(phi), math.sin(phi), math.cos(th),
-                                        math.sin(th), math.cos(psi), math.sin(psi))  # fmt: skip
-        gn = cth * cps * u + (sph * sth * cps - cph * sps) * v + (cph * sth * cps + sph * sps) * w
-        ge = cth * sps * u + (sph * sth * sps + cph * cps) * v + (cph * sth * sps - sph * cps) * w
-        gd = -sth * u + sph * cth * v + cph * cth * w
-        for fn, val in zip(
-            set_w, (wn / FT, we / FT, gn / FT, ge / FT, gd / FT, p, q, r), strict=True
-        ):
-            fn(val)
-        cur_wind[0], cur_wind[1], cur_wind[2] = wn + gn, we + ge, gd
-        turb_rates.append((p, q, r))
+    wind_on = wind.on
+    apply_wind = wind.writer(set_wind, I_TAS, I_PHI)
+    if wind_on:
+        cur_wind = apply_wind(0, row, row[I_ALT] - terrain_ft)
 
-    if wind.on:
-        apply_wind(0, rows[0])
-
-    rows_append, subs_append, winds_append = rows.append, subs.append, winds.append
+    sub_m1 = (None,) * (sub - 1)
+    g_left = 1  # log intervals to the next guidance update
     pace0 = time.perf_counter()
     for k in range(1, n_log + 1 if status == "ok" else 1):
         if realtime:
             lag = k * dt_log / realtime - (time.perf_counter() - pace0)
             if lag > 0:
                 time.sleep(lag)
-        if k % g_every == 1 or g_every == 1:
-            row = rows[-1]
-            n = (row[nsub] - lat0) * mperlat
-            e = (row[nsub + 1] - lon0) * mperlon
-            set_roll(guid.bank_command(n, e, row[I_VN] * FT, row[I_VE] * FT))
-        for _ in range(sub - 1):
-            step += 1
-            if step == next_ev:
-                next_ev = apply_events(step)
+        g_left -= 1
+        if not g_left:
+            g_left = g_every
+            set_roll(bank_command((row[I_LAT] - lat0) * mperlat, (row[I_LON] - lon0) * mperlon,
+                                  row[I_VN] * FT, row[I_VE] * FT))  # fmt: skip
+        if k == ev_k:
+            step_with_events(k)
+            ev_k = interval_of(ev_i)
+        else:
+            for _ in sub_m1:
+                run()
+                sub_add(read_sub())
             run()
-            subs_append([fn() for fn in get_sub])
-        step += 1
-        if step == next_ev:
-            next_ev = apply_events(step)
-        run()
-        row = [fn() for fn in get_all]
-        rows_append(row)
-        winds_append((cur_wind[0], cur_wind[1], cur_wind[2]))
-        if not row[I_H] > 0.3 / FT:  # also catches NaN
-            status = "nan" if math.isnan(row[I_H]) else "crashed"
+        row = read_all()
+        log_add(row)
+        wind_add(cur_wind)
+        h_agl_ft = row[I_ALT] - terrain_ft
+        if not h_agl_ft > h_floor:  # also catches NaN
+            status = "nan" if math.isnan(h_agl_ft) else "crashed"
             message = f"{'state became NaN' if status == 'nan' else 'ground contact'} at t = {k * dt_log:.2f} s"
             break
-        if wind.on:
-            apply_wind(k, row)
+        if wind_on:
+            cur_wind = apply_wind(k, row, h_agl_ft)
 
-    A = np.asarray(rows, dtype=np.float64)
-    nrow = len(A)
-    R = A[:, nsub:] * np.array([s for _, s in _LOG])
-    df = pd.DataFrame(R, columns=list(_LOG_NAMES))
-    df.insert(0, "t", np.arange(nrow) * dt_log)
+    nrow = len(log_buf) // ncol
+    A = _doubles(log_buf).reshape(nrow, ncol).T  # one row per property
+    # the Truth as one float64 block, one row per column in contract order, filled in place
+    M = np.empty((len(COLUMNS), nrow))
+    col = dict(zip(COLUMNS, M, strict=True))
+    col["t"][:] = np.arange(nrow) * dt_log
+    for j, ((_, scale), name) in enumerate(zip(_LOG, _LOG_NAMES, strict=True)):
+        np.multiply(A[nsub + j], scale, out=col[name])
+    np.multiply(A[I_ALT] - terrain_ft, FT, out=col["h_agl"])
     # per-step samples in time order: log-instant samples interleaved with the sub-steps
-    S = np.empty(((nrow - 1) * sub + 1, nsub))
-    S[::sub] = A[:, :nsub]
+    S = np.empty((nsub, (nrow - 1) * sub + 1))
+    S[:, ::sub] = A[:nsub]
     if sub > 1 and nrow > 1:
-        B = np.asarray(subs, dtype=np.float64)[: (nrow - 1) * (sub - 1)].reshape(
-            nrow - 1, sub - 1, nsub
-        )
+        B = _doubles(sub_buf).reshape(nrow - 1, sub - 1, nsub)
         for j in range(1, sub):
-            S[j::sub] = B[:, j - 1]
-    S[:, :3] *= LBF / mass
+            S[:, j::sub] = B[:, j - 1].T
+    S[:3] *= LBF / mass
     # log-instant samples of specific force and inertial rates
-    at_log = S[::sub]
     for i, c in enumerate(("fx", "fy", "fz", "p_i", "q_i", "r_i")):
-        df[c] = at_log[:, i]
-    # trapezoidal increments over each log interval from the per-step samples
-    trap = 0.5 * dt_sim * (S[1:] + S[:-1])
-    trap[:, 3:] = dt_sim * S[:-1, 3:]  # angle pieces: ω at the start of each step (Buss1/Euler)
-    inc = np.zeros((nrow, 6))
+        col[c][:] = S[i, ::sub]
+    # increments over each log interval from the per-step samples: Δv the trapezoid, Δθ the
+    # angle pieces ω_j·dt (ω at the start of each step, as JSBSim's Buss1/Euler integrators)
+    trap = 0.5 * dt_sim * (S[:3, 1:] + S[:3, :-1])
+    ang = dt_sim * S[3:, :-1]
+    for c in ("dvx", "dvy", "dvz", "dthx", "dthy", "dthz"):
+        col[c][0] = 0.0
     if nrow > 1:
-        pieces = trap.reshape(nrow - 1, sub, 6)
-        inc[1:, :3] = pieces[:, :, :3].sum(axis=1)
+        dv = trap.reshape(3, nrow - 1, sub)
+        acc = dv[:, :, 0].copy()
+        for j in range(1, sub):
+            acc += dv[:, :, j]
+        for i, c in enumerate(("dvx", "dvy", "dvz")):
+            col[c][1:] = acc[i]
         # Δθ: rotation vector of the interval, the sub-step pieces composed with the coning
         # term (Bortz; Groves 2013 eq. 5.97): rv ← rv + b + ½ rv × b
-        rv = pieces[:, 0, 3:].copy()
+        pieces = ang.reshape(3, nrow - 1, sub)
+        r0, r1, r2 = (pieces[i, :, 0].copy() for i in range(3))
         for j in range(1, sub):
-            b = pieces[:, j, 3:]
-            rv = rv + b + 0.5 * np.cross(rv, b)
-        inc[1:, 3:] = rv
-    for i, c in enumerate(("dvx", "dvy", "dvz", "dthx", "dthy", "dthz")):
-        df[c] = inc[:, i]
-    W = np.asarray(winds, dtype=np.float64)
-    df["wn"], df["we"], df["wd"] = W[:nrow, 0], W[:nrow, 1], W[:nrow, 2]
+            b0, b1, b2 = pieces[0, :, j], pieces[1, :, j], pieces[2, :, j]
+            c0, c1, c2 = r1 * b2 - r2 * b1, r2 * b0 - r0 * b2, r0 * b1 - r1 * b0
+            r0, r1, r2 = r0 + b0 + 0.5 * c0, r1 + b1 + 0.5 * c1, r2 + b2 + 0.5 * c2
+        col["dthx"][1:], col["dthy"][1:], col["dthz"][1:] = r0, r1, r2
+    W = _doubles(wind_buf).reshape(nrow, 3)
+    col["wn"][:], col["we"][:], col["wd"][:] = W[:, 0], W[:, 1], W[:, 2]
     # turbulence rates applied during (t_k-1, t_k] were written at row k-1
-    Tp = np.zeros((nrow, 3))
-    if turb_rates:
-        T = np.asarray(turb_rates, dtype=np.float64)
-        Tp[1:] = T[: nrow - 1]
-    df["p_turb"], df["q_turb"], df["r_turb"] = Tp[:, 0], Tp[:, 1], Tp[:, 2]
-    df = df[list(COLUMNS)]
+    for i, c in enumerate(("p_turb", "q_turb", "r_turb")):
+        col[c][0] = 0.0
+        col[c][1:] = wind.turb[: nrow - 1, 3 + i] if wind.turb is not None else 0.0
+    df = pd.DataFrame(M.T, columns=list(COLUMNS), copy=False)
     meta = {
         "dt": dt_log, "dt_sim": dt_sim, "scenario": sc.name, "scenario_path": str(scenario_path),
         "aircraft": str(xml), "terrain_h": h0, "mass": mass, "trim_residual_g": trim_res,

@@ -25,6 +25,7 @@ body axes (as the thesis' Simulink "Dryden Wind Turbulence Model (Continuous (+q
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -115,6 +116,21 @@ def _lateral_system(L: float, V: float, sigma: float, tau_rate: float, sign: flo
     return A, B, C
 
 
+@functools.lru_cache(maxsize=64)
+def _lateral_discrete(L: float, V: float, sigma: float, tau_rate: float, sign: float,
+                      dt: float):  # fmt: skip
+    """Φ, G, C of :func:`_lateral_system` discretised at ``dt``, and a square root of its
+    stationary covariance (for the initial state). Cached: the matrices depend only on the
+    scenario (every seed of a sortie shares them), and SciPy's ``expm`` of these tiny
+    matrices wakes OpenBLAS worker threads (~10 ms each, spinning a second core). The
+    arrays are shared between calls: read them only."""
+    A, B, C = _lateral_system(L, V, sigma, tau_rate, sign)
+    Phi, G = _discretise(A, B, dt)
+    P0 = solve_continuous_lyapunov(A, -B @ B.T)
+    w0, V0 = np.linalg.eigh(0.5 * (P0 + P0.T))
+    return Phi, G, C, V0 * np.sqrt(np.clip(w0, 0.0, None))
+
+
 def dryden_series(
     n: int, dt: float, V: float, h_agl_m: float, w20_mps: float, span_m: float,
     rng: np.random.Generator,
@@ -138,21 +154,54 @@ def dryden_series(
     g1 = np.array(
         [[pr["sig_u"] * math.sqrt(1 - phi**2), 0.0], [0.0, sig_p * math.sqrt(1 - phip**2)]]
     )
-    up = _simulate(one, g1, np.eye(2), x0 * np.array([pr["sig_u"], sig_p]), noise[:, :2])
+    up = _simulate(one, g1, np.eye(2), x0 * np.array([pr["sig_u"], sig_p]),
+                   np.ascontiguousarray(noise[:, :2]))  # fmt: skip
     out[:, 0], out[:, 3] = up[:, 0], up[:, 1]
     # v with r (sign −), w with q (sign +)
     for col, L, sig, tau_r, sign, rcol, k in (
         (1, pr["L_v"], pr["sig_v"], 3 * b / (math.pi * V), -1.0, 5, 2),
         (2, pr["L_w"], pr["sig_w"], 4 * b / (math.pi * V), 1.0, 4, 5),
     ):
-        A, B, C = _lateral_system(L, V, sig, tau_r, sign)
-        Phi, G = _discretise(A, B, dt)
-        P0 = solve_continuous_lyapunov(A, -B @ B.T)
-        w0, V0 = np.linalg.eigh(0.5 * (P0 + P0.T))
-        x0 = (V0 * np.sqrt(np.clip(w0, 0.0, None))) @ rng.standard_normal(3)
+        Phi, G, C, S0 = _lateral_discrete(L, V, sig, tau_r, sign, dt)
+        x0 = S0 @ rng.standard_normal(3)
         y = _simulate(Phi, G, C, x0, np.ascontiguousarray(noise[:, k : k + 3]))
         out[:, col], out[:, rcol] = y[:, 0], y[:, 1]
     return out
+
+
+def wind_constants(
+    speed_mps: float, to_north: float, to_east: float, shear: bool, z0_ft: float
+) -> np.ndarray:
+    """The constant inputs of :func:`wind_ned` as one array: ``[shear (0/1), W20 (m/s), unit
+    vector towards (north, east), z0 (ft), floor of the log law (ft), 1/ln(20/z0)]``."""
+    return np.array([float(shear), speed_mps, to_north, to_east, z0_ft,
+                     max(z0_ft * 1.01, 1.0), 1.0 / math.log(20.0 / z0_ft)])  # fmt: skip
+
+
+@njit(cache=True)
+def wind_ned(u, v, w, phi, th, psi, h_agl_ft, c):
+    """The wind the flight loop writes at a log instant, in JSBSim units (ft/s): the steady
+    wind ``W20·(un, ue)`` — scaled by the log law of :func:`shear_speed` at ``h_agl_ft`` if
+    shear is on — and the body-axis turbulence + gust ``(u, v, w)`` (m/s) rotated to NED with
+    the Euler angles 3-2-1 ``(phi, th, psi)``; ``c`` from :func:`wind_constants`. Returns
+    ``(wind-north, wind-east, gust-north, gust-east, gust-down)`` (ft/s) and the total NED
+    wind ``(wn, we, wd)`` (m/s).
+
+    Compiled (called at 100 Hz from Python, where the same ~50 floating-point operations
+    cost ~4 µs); the expressions are the scalar Python ones they replaced, term for term,
+    so the results are the same doubles."""
+    if c[0] != 0.0:
+        h_ft = max(h_agl_ft * FT / FT, c[5])
+        sp = c[1] * math.log(h_ft / c[4]) * c[6]
+    else:
+        sp = c[1]
+    wn, we = sp * c[2], sp * c[3]
+    cph, sph, cth = math.cos(phi), math.sin(phi), math.cos(th)
+    sth, cps, sps = math.sin(th), math.cos(psi), math.sin(psi)
+    gn = cth * cps * u + (sph * sth * cps - cph * sps) * v + (cph * sth * cps + sph * sps) * w
+    ge = cth * sps * u + (sph * sth * sps + cph * cps) * v + (cph * sth * sps - sph * cps) * w
+    gd = -sth * u + sph * cth * v + cph * cth * w
+    return (wn / FT, we / FT, gn / FT, ge / FT, gd / FT, wn + gn, we + ge, gd)
 
 
 def gust_profile(x: np.ndarray | float, d_m: float, hold_m: float, shape: str) -> np.ndarray:

@@ -11,7 +11,9 @@
     yaw damper:     dr = kr (r - g/V sin(phi) cos(theta))               (coordinated-turn rate)
   Outputs are normalised commands (surface / 25 deg) summed in the FCS with trim and script offsets.
   Set-points (SI, written by Python): ap/enabled, ap/roll-cmd-rad, ap/h-agl-cmd-m, ap/vt-cmd-mps,
-  ap/theta-trim-rad.
+  ap/theta-trim-rad, and ap/terrain-elevation-ft: the terrain elevation JSBSim was given
+  (ic/terrain-elevation-ft, ft), from which the altitude hold forms h AGL (left at 0 the hold
+  would fly a height above the ellipsoid and dive into higher ground).
 -->
 <system name="autopilot">
   <property value="0">ap/enabled</property>
@@ -19,30 +21,33 @@
   <property value="100">ap/h-agl-cmd-m</property>
   <property value="25">ap/vt-cmd-mps</property>
   <property value="0">ap/theta-trim-rad</property>
+  <property value="0">ap/terrain-elevation-ft</property>
   <property value="1">ap/alt-hold</property>
   <property value="0">ap/pitch-cmd-rad</property>
 
   <channel name="ap-roll">
-    <fcs_function name="ap/roll-error-rad">
-      <function><difference><property>ap/roll-cmd-rad</property><property>attitude/phi-rad</property></difference></function>
-    </fcs_function>
-    <fcs_function name="ap/aileron-raw-rad">
-      <function>
-        <difference>
-          <product><value>0.6</value><property>ap/roll-error-rad</property></product>
-          <product><value>0.05</value><property>velocities/p-rad_sec</property></product>
-        </difference>
-      </function>
-    </fcs_function>
+    <!-- da = kp_phi (phi_c - phi) - kd_phi p, one function (no intermediate properties:
+         each FCS component costs a property write per frame) -->
     <fcs_function name="ap/aileron-cmd-norm">
-      <function><product><property>ap/enabled</property><property>ap/aileron-raw-rad</property><value>2.291831181</value></product></function>
+      <function>
+        <product>
+          <property>ap/enabled</property>
+          <difference>
+            <product><value>0.6</value><difference><property>ap/roll-cmd-rad</property><property>attitude/phi-rad</property></difference></product>
+            <product><value>0.05</value><property>velocities/p-rad_sec</property></product>
+          </difference>
+          <value>2.291831181</value>
+        </product>
+      </function>
       <clipto> <min> -1 </min> <max> 1 </max> </clipto>
     </fcs_function>
   </channel>
 
   <channel name="ap-altitude">
     <fcs_function name="ap/h-error-m">
-      <function><difference><property>ap/h-agl-cmd-m</property><product><property>position/h-agl-ft</property><value>0.3048</value></product></difference></function>
+      <!-- h AGL = geodetic altitude - terrain elevation: what position/h-agl-ft returns (bit for
+           bit), without the ground-callback query that property costs every frame -->
+      <function><difference><property>ap/h-agl-cmd-m</property><product><difference><property>position/geod-alt-ft</property><property>ap/terrain-elevation-ft</property></difference><value>0.3048</value></product></difference></function>
       <clipto> <min> -30 </min> <max> 30 </max> </clipto>
     </fcs_function>
     <pid name="ap/h-pid">
@@ -75,16 +80,18 @@
   </channel>
 
   <channel name="ap-pitch">
-    <fcs_function name="ap/elevator-raw-rad">
-      <function>
-        <sum>
-          <product><value>-1.0</value><difference><property>ap/pitch-cmd-total-rad</property><property>attitude/theta-rad</property></difference></product>
-          <product><value>0.42</value><property>velocities/q-rad_sec</property></product>
-        </sum>
-      </function>
-    </fcs_function>
+    <!-- de = kp_th (theta_c - theta) - kd_th q, one function -->
     <fcs_function name="ap/elevator-cmd-norm">
-      <function><product><property>ap/enabled</property><property>ap/elevator-raw-rad</property><value>2.291831181</value></product></function>
+      <function>
+        <product>
+          <property>ap/enabled</property>
+          <sum>
+            <product><value>-1.0</value><difference><property>ap/pitch-cmd-total-rad</property><property>attitude/theta-rad</property></difference></product>
+            <product><value>0.42</value><property>velocities/q-rad_sec</property></product>
+          </sum>
+          <value>2.291831181</value>
+        </product>
+      </function>
       <clipto> <min> -1 </min> <max> 1 </max> </clipto>
     </fcs_function>
   </channel>
