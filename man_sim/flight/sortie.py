@@ -16,6 +16,7 @@ from __future__ import annotations
 import math
 import struct
 import time
+from array import array
 from collections.abc import Callable
 from pathlib import Path
 
@@ -104,27 +105,26 @@ class WindField:
         return s * self.un, s * self.ue
 
     def writer(self, setters, i_tas: int, i_att: int):
-        """Bind the wind to JSBSim: returns ``apply(k, row, h_agl_ft)`` which, from the log
-        row read at instant ``k`` (JSBSim units, ``row[i_tas]`` TAS ft/s, ``row[i_att:i_att+3]``
-        φ θ ψ) and the height there, writes the wind for the interval that starts there
-        through ``setters`` (``_WIND_W``: steady north/east + shear, body turbulence and
-        gusts rotated to NED with the attitude at ``k``, all ft/s; turbulence rates rad/s)
-        and returns the total wind ``[wn, we, wd]`` (m/s).
+        """Bind the wind to JSBSim: returns ``apply(k, log, i0, h_agl_ft)`` which, from the log
+        row read at instant ``k`` (``log[i0:]``, JSBSim units: ``log[i0 + i_tas]`` TAS ft/s,
+        ``log[i0 + i_att:][:3]`` φ θ ψ) and the height there, writes the wind for the interval
+        that starts there through ``setters`` (``_WIND_W``: steady north/east + shear, body
+        turbulence and gusts rotated to NED with the attitude at ``k``, all ft/s; turbulence
+        rates rad/s) and returns the total wind ``[wn, we, wd]`` (m/s).
 
         Per log instant, so written flat for speed: the shear is :meth:`steady_ned`, the
         gusts the 1−cos of :func:`~man_sim.flight.wind.gust_factor` in distance flown."""
         s_wn, s_we, s_gn, s_ge, s_gd, s_p, s_q, s_r = setters
         consts = wind_constants(self.w20, self.un, self.ue, self.shear, self.z0)
-        i_att1, i_att2 = i_att + 1, i_att + 2
         turb = self.turb.tolist() if self.turb is not None else None
         gusts, gx, dt = self.gusts, self.gx, self.dt
         calm = (0.0,) * 6
 
-        def apply(k: int, row: list[float], h_agl_ft: float) -> list[float]:
+        def apply(k: int, log, i0: int, h_agl_ft: float) -> list[float]:
             u, v, w, p, q, r = turb[k] if turb is not None else calm
             if gusts:
                 t = k * dt
-                tas = row[i_tas] * FT
+                tas = log[i0 + i_tas] * FT
                 for i, (start, hold, shape, axes) in enumerate(gusts):
                     if t >= start:
                         gx[i] += tas * dt
@@ -136,8 +136,9 @@ class WindField:
                                 v += a * f
                             else:
                                 w += a * f
+            i = i0 + i_att
             wn, we, gn, ge, gd, *total = wind_ned(
-                u, v, w, row[i_att], row[i_att1], row[i_att2], h_agl_ft, consts
+                u, v, w, log[i], log[i + 1], log[i + 2], h_agl_ft, consts
             )
             s_wn(wn)
             s_we(we)
@@ -152,21 +153,19 @@ class WindField:
         return apply
 
 
-def _doubles(values: list[float]) -> np.ndarray:
-    """A list of Python floats as a float64 array (``struct`` packs them at ~¼ the cost of
-    ``np.array`` on a flat list)."""
-    return np.frombuffer(struct.pack(f"{len(values)}d", *values), dtype=np.float64)
-
-
-def _reader(getters) -> Callable[[], list[float]]:
-    """``read()`` returning ``[g() for g in getters]`` with the loop unrolled into one call
-    expression over local names: the cheapest way to read a batch of property nodes from
-    Python (the JSBSim bindings have no vector read), about half the cost of the loop."""
+def _recorder(getters, buf: bytearray) -> Callable[[int], None]:
+    """``record(offset)``: read the property nodes ``getters`` and store the values as native
+    doubles in ``buf`` at byte ``offset`` — one ``struct.pack_into`` over the unrolled calls
+    ``g0(), g1(), …``, so no list or tuple is built per row. The cheapest way found to log a
+    batch of property nodes from Python (the JSBSim bindings have no vector read): about a
+    third of a list comprehension plus an append."""
     names = [f"g{i}" for i in range(len(getters))]
-    src = f"def read({', '.join(f'{n}={n}' for n in names)}):\n    return [{', '.join(f'{n}()' for n in names)}]\n"
     ns = dict(zip(names, getters, strict=True))
+    ns["pack"], ns["buf"] = struct.Struct(f"{len(getters)}d").pack_into, buf
+    args = ", ".join(f"{n}={n}" for n in ("pack", "buf", *names))
+    src = f"def record(off, {args}):\n    pack(buf, off, {', '.join(f'{n}()' for n in names)})\n"
     exec(src, ns)  # noqa: S102 (source built from the names above only)
-    return ns["read"]
+    return ns["record"]
 
 
 def fly(sc: Scenario, seed: int | np.random.SeedSequence, xml: Path,
@@ -237,13 +236,18 @@ def fly(sc: Scenario, seed: int | np.random.SeedSequence, xml: Path,
     terrain_ft = h0 / FT  # exactly what JSBSim holds (ic/terrain-elevation-ft)
     h_floor = 0.3 / FT
 
-    # flat buffers of plain floats (no per-row objects), packed into arrays once at the end
-    read_sub, read_all = _reader(get_sub), _reader(get_all)
-    row = read_all()
-    log_buf: list[float] = list(row)  # ncol values per log instant
-    sub_buf: list[float] = []  # nsub values per sub-step between log instants
-    wind_buf: list[float] = [wn0, we0, 0.0]  # wind applied over the interval ending there
-    log_add, sub_add, wind_add = log_buf.extend, sub_buf.extend, wind_buf.extend
+    # preallocated C-double buffers filled in place row by row (numpy views them at the end):
+    # log rows of ncol values at each log instant, nsub values per sub-step between them
+    log_bytes = bytearray((n_log + 1) * ncol * 8)
+    sub_bytes = bytearray(n_log * (sub - 1) * nsub * 8)
+    log = memoryview(log_bytes).cast("d")  # to read back the few values the loop needs
+    record_all, record_sub = _recorder(get_all, log_bytes), _recorder(get_sub, sub_bytes)
+    sub_row_bytes = nsub * 8
+    i0 = 0  # index in log of the current row
+    sub_off = 0  # byte offset of the next sub-step row
+    record_all(0)
+    wind_buf = array("d", (wn0, we0, 0.0))  # wind applied over the interval ending there
+    wind_add = wind_buf.fromlist
     cur_wind = [wn0, we0, 0.0]
 
     # script events: an event at step s is applied just before the s-th fdm.run() (steps
@@ -258,7 +262,7 @@ def fly(sc: Scenario, seed: int | np.random.SeedSequence, xml: Path,
     ev_k = interval_of(0)
 
     def step_with_events(k: int) -> None:
-        nonlocal ev_i
+        nonlocal ev_i, sub_off
         for step in range((k - 1) * sub + 1, k * sub + 1):
             while ev_i < n_ev and ev_steps[ev_i] <= step:
                 e_ = events[ev_i]
@@ -269,12 +273,13 @@ def fly(sc: Scenario, seed: int | np.random.SeedSequence, xml: Path,
                 ev_i += 1
             run()
             if step < k * sub:
-                sub_add(read_sub())
+                record_sub(sub_off)
+                sub_off += sub_row_bytes
 
     wind_on = wind.on
     apply_wind = wind.writer(set_wind, I_TAS, I_PHI)
     if wind_on:
-        cur_wind = apply_wind(0, row, row[I_ALT] - terrain_ft)
+        cur_wind = apply_wind(0, log, 0, log[I_ALT] - terrain_ft)
 
     sub_m1 = (None,) * (sub - 1)
     g_left = 1  # log intervals to the next guidance update
@@ -287,29 +292,32 @@ def fly(sc: Scenario, seed: int | np.random.SeedSequence, xml: Path,
         g_left -= 1
         if not g_left:
             g_left = g_every
-            set_roll(bank_command((row[I_LAT] - lat0) * mperlat, (row[I_LON] - lon0) * mperlon,
-                                  row[I_VN] * FT, row[I_VE] * FT))  # fmt: skip
+            set_roll(bank_command((log[i0 + I_LAT] - lat0) * mperlat,
+                                  (log[i0 + I_LON] - lon0) * mperlon,
+                                  log[i0 + I_VN] * FT, log[i0 + I_VE] * FT))  # fmt: skip
         if k == ev_k:
             step_with_events(k)
             ev_k = interval_of(ev_i)
         else:
             for _ in sub_m1:
                 run()
-                sub_add(read_sub())
+                record_sub(sub_off)
+                sub_off += sub_row_bytes
             run()
-        row = read_all()
-        log_add(row)
+        i0 += ncol
+        record_all(i0 * 8)
         wind_add(cur_wind)
-        h_agl_ft = row[I_ALT] - terrain_ft
+        h_agl_ft = log[i0 + I_ALT] - terrain_ft
         if not h_agl_ft > h_floor:  # also catches NaN
             status = "nan" if math.isnan(h_agl_ft) else "crashed"
             message = f"{'state became NaN' if status == 'nan' else 'ground contact'} at t = {k * dt_log:.2f} s"
             break
         if wind_on:
-            cur_wind = apply_wind(k, row, h_agl_ft)
+            cur_wind = apply_wind(k, log, i0, h_agl_ft)
 
-    nrow = len(log_buf) // ncol
-    A = _doubles(log_buf).reshape(nrow, ncol).T  # one row per property
+    nrow = i0 // ncol + 1
+    log.release()
+    A = np.frombuffer(log_bytes, count=nrow * ncol).reshape(nrow, ncol).T  # one row per property
     # the Truth as one float64 block, one row per column in contract order, filled in place
     M = np.empty((len(COLUMNS), nrow))
     col = dict(zip(COLUMNS, M, strict=True))
@@ -321,7 +329,8 @@ def fly(sc: Scenario, seed: int | np.random.SeedSequence, xml: Path,
     S = np.empty((nsub, (nrow - 1) * sub + 1))
     S[:, ::sub] = A[:nsub]
     if sub > 1 and nrow > 1:
-        B = _doubles(sub_buf).reshape(nrow - 1, sub - 1, nsub)
+        B = np.frombuffer(sub_bytes, count=(nrow - 1) * (sub - 1) * nsub)
+        B = B.reshape(nrow - 1, sub - 1, nsub)
         for j in range(1, sub):
             S[:, j::sub] = B[:, j - 1].T
     S[:3] *= LBF / mass
@@ -350,7 +359,7 @@ def fly(sc: Scenario, seed: int | np.random.SeedSequence, xml: Path,
             c0, c1, c2 = r1 * b2 - r2 * b1, r2 * b0 - r0 * b2, r0 * b1 - r1 * b0
             r0, r1, r2 = r0 + b0 + 0.5 * c0, r1 + b1 + 0.5 * c1, r2 + b2 + 0.5 * c2
         col["dthx"][1:], col["dthy"][1:], col["dthz"][1:] = r0, r1, r2
-    W = _doubles(wind_buf).reshape(nrow, 3)
+    W = np.frombuffer(wind_buf).reshape(nrow, 3)
     col["wn"][:], col["we"][:], col["wd"][:] = W[:, 0], W[:, 1], W[:, 2]
     # turbulence rates applied during (t_k-1, t_k] were written at row k-1
     for i, c in enumerate(("p_turb", "q_turb", "r_turb")):
