@@ -83,7 +83,7 @@ class WindField:
                                    seeds.rng(seed, "turbulence"))  # fmt: skip
             ramp = np.minimum(1.0, np.arange(n_log + 1) * dt_log / RAMP_S)[:, None]
             self.turb = series * ramp  # (n_log + 1, 6) body [u, v, w, p, q, r], faded in
-        self.dt = dt_log
+        self.dt, self.n = dt_log, n_log + 1
         # discrete gusts: (start s, hold m, shape, [(axis, amplitude m/s, length m) if nonzero])
         self.gusts = [
             (g.start_s, g.hold_m, g.shape,
@@ -116,12 +116,15 @@ class WindField:
         gusts the 1−cos of :func:`~man_sim.flight.wind.gust_factor` in distance flown."""
         s_wn, s_we, s_gn, s_ge, s_gd, s_p, s_q, s_r = setters
         consts = wind_constants(self.w20, self.un, self.ue, self.shear, self.z0)
-        turb = self.turb.tolist() if self.turb is not None else None
+        # the turbulence as six flat lists of floats (no per-sample lists: 30 000 small
+        # containers would trigger full garbage collections)
+        tu, tv, tw, tp, tq, tr = (
+            self.turb.T.tolist() if self.turb is not None else [[0.0] * self.n] * 6
+        )
         gusts, gx, dt = self.gusts, self.gx, self.dt
-        calm = (0.0,) * 6
 
         def apply(k: int, log, i0: int, h_agl_ft: float) -> list[float]:
-            u, v, w, p, q, r = turb[k] if turb is not None else calm
+            u, v, w, p, q, r = tu[k], tv[k], tw[k], tp[k], tq[k], tr[k]
             if gusts:
                 t = k * dt
                 tas = log[i0 + i_tas] * FT
