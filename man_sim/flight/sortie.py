@@ -9,6 +9,13 @@ samples (Δv: trapezoid, second order like JSBSim's AB2 velocity integrator; Δ�
 
 A NaN never stops ``fdm.run()`` (DESIGN.md): the state is checked at every log instant and
 the flight ends early with ``status`` ``crashed`` (ground contact) or ``nan``.
+
+Speed (``benchmarks/flight.py``): the loop is what Python must do per step and no more —
+property nodes read by unrolled calls packed straight into preallocated double buffers,
+the wind's shear and body→NED rotation compiled (:func:`~man_sim.flight.wind.wind_ned`),
+the turbulence series precomputed, no per-row Python objects; the Truth arrays are built
+once, vectorised, after the flight. What remains per log step is ~34 node reads, 8 wind
+writes, 2 ``run()`` calls and a few dozen bytecodes; JSBSim's own step is ~70 % of the time.
 """
 
 from __future__ import annotations
@@ -45,8 +52,10 @@ _LOG = (
 _LOG_NAMES = ("lat", "lon", "h", "vn", "ve", "vd", "roll", "pitch", "yaw", "p", "q", "r",
               "tas", "alpha", "beta", "p_static", "rho", "temp",
               "de", "da", "dr", "throttle")  # fmt: skip
-# h_agl is not read: JSBSim's position/h-agl-ft (FGDefaultGroundCallback::GetAGLevel) is
-# geod-alt-ft minus the terrain elevation, computed here the same way (bit for bit)
+# (h_agl is not read: JSBSim's position/h-agl-ft, FGDefaultGroundCallback::GetAGLevel, is
+# geod-alt-ft minus the terrain elevation, computed here the same way, bit for bit, without
+# the ground-callback query that each read of it costs)
+
 # sampled at every JSBSim step: non-gravitational force (lbf) and inertial body rates (rad/s)
 _SUB = ("forces/fbx-total-lbs", "forces/fby-total-lbs", "forces/fbz-total-lbs",
         "velocities/pi-rad_sec", "velocities/qi-rad_sec", "velocities/ri-rad_sec")  # fmt: skip
@@ -112,8 +121,9 @@ class WindField:
         turbulence and gusts rotated to NED with the attitude at ``k``, all ft/s; turbulence
         rates rad/s) and returns the total wind ``[wn, we, wd]`` (m/s).
 
-        Per log instant, so written flat for speed: the shear is :meth:`steady_ned`, the
-        gusts the 1−cos of :func:`~man_sim.flight.wind.gust_factor` in distance flown."""
+        Per log instant, so written flat for speed: shear (:meth:`steady_ned`) and rotation
+        are the compiled :func:`~man_sim.flight.wind.wind_ned`, the gusts the 1−cos of
+        :func:`~man_sim.flight.wind.gust_factor` in distance flown."""
         s_wn, s_we, s_gn, s_ge, s_gd, s_p, s_q, s_r = setters
         consts = wind_constants(self.w20, self.un, self.ue, self.shear, self.z0)
         # the turbulence as six flat lists of floats (no per-sample lists: 30 000 small
@@ -159,9 +169,9 @@ class WindField:
 def _recorder(getters, buf: bytearray) -> Callable[[int], None]:
     """``record(offset)``: read the property nodes ``getters`` and store the values as native
     doubles in ``buf`` at byte ``offset`` — one ``struct.pack_into`` over the unrolled calls
-    ``g0(), g1(), …``, so no list or tuple is built per row. The cheapest way found to log a
-    batch of property nodes from Python (the JSBSim bindings have no vector read): about a
-    third of a list comprehension plus an append."""
+    ``g0(), g1(), …``, so no list or tuple is built per row (the JSBSim bindings have no
+    vector read; unrolled calls cost about half a list comprehension over the getters, and
+    packing while the values are hot beats holding ~10⁶ Python floats to convert at the end)."""
     names = [f"g{i}" for i in range(len(getters))]
     ns = dict(zip(names, getters, strict=True))
     ns["pack"], ns["buf"] = struct.Struct(f"{len(getters)}d").pack_into, buf
@@ -236,7 +246,9 @@ def fly(sc: Scenario, seed: int | np.random.SeedSequence, xml: Path,
     I_LAT, I_LON, I_ALT, I_TAS, I_VN, I_VE, I_PHI = (
         nsub + _LOG_NAMES.index(c) for c in ("lat", "lon", "h", "tas", "vn", "ve", "roll")
     )
-    terrain_ft = h0 / FT  # exactly what JSBSim holds (ic/terrain-elevation-ft)
+    # the ground callback's terrain elevation, exactly (reading ic/terrain-elevation-ft back
+    # gives a recomputed value that differs in the last bits)
+    terrain_ft = h0 / FT
     h_floor = 0.3 / FT
 
     # preallocated C-double buffers filled in place row by row (numpy views them at the end):
