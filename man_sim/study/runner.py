@@ -281,6 +281,8 @@ def sweep(study: Study, study_path: Path, outdir: Path, jobs: int = 1, backend: 
                 for _ in tqdm(fl, total=len(flights), desc="flights", unit="sortie",
                               disable=verbose < 1, leave=False):  # fmt: skip
                     pass
+                t_runs = time.perf_counter()
+                manifest["wall_flights_s"] = manifest.get("wall_flights_s", 0.0) + t_runs - t0
                 gen = Parallel(return_as="generator_unordered")(
                     delayed(_run_task)(k, settings) for k in todo
                 )
@@ -293,6 +295,9 @@ def sweep(study: Study, study_path: Path, outdir: Path, jobs: int = 1, backend: 
                         tqdm.write(f"{row['run_id']}: {row['status']} vel {row.get('vel_drift', float('nan')):.3g} m/s "
                                    f"alt {row.get('alt_drift', float('nan')):.3g} m ({row['wall_s']:.2f} s)")  # fmt: skip
                 bar.close()
+                manifest["wall_runs_s"] = (
+                    manifest.get("wall_runs_s", 0.0) + time.perf_counter() - t_runs
+                )
     except KeyboardInterrupt:
         status = "interrupted"
         raise
@@ -302,7 +307,10 @@ def sweep(study: Study, study_path: Path, outdir: Path, jobs: int = 1, backend: 
         manifest["wall_s"] = manifest.get("wall_s", 0.0) + (time.perf_counter() - t0)
         manifest["ended"] = datetime.now().isoformat(timespec="seconds")
         _atomic_write(manifest_path, json.dumps(manifest, indent=1).encode())
+    t_out = time.perf_counter()
     finish(outdir, study, order, manifest)
+    manifest["wall_outputs_s"] = time.perf_counter() - t_out
+    _atomic_write(manifest_path, json.dumps(manifest, indent=1).encode())
     return outdir
 
 
