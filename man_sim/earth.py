@@ -95,6 +95,18 @@ def geodetic_to_ecef_nb(lat, lon, h):
 
 
 @njit(cache=True)
+def _re_height_nb(lat, p, z):
+    """(R_E, h) of a latitude estimate for an ECEF point at axis distance p and height z
+    (near the poles, where cos L -> 0, h from z)."""
+    s = math.sin(lat)
+    re = R0 / math.sqrt(1.0 - E2 * s * s)
+    c = math.cos(lat)
+    if abs(c) > 1e-8:
+        return re, p / c - re
+    return re, abs(z) - re * (1.0 - E2)
+
+
+@njit(cache=True)
 def ecef_to_geodetic_nb(x, y, z):
     """Geodetic (lat, lon, h) of an ECEF position (iterated to convergence, < 1e-12 rad)."""
     lon = math.atan2(y, x)
@@ -102,25 +114,13 @@ def ecef_to_geodetic_nb(x, y, z):
     lat = math.atan2(z, p * (1.0 - E2))
     h = 0.0
     for _ in range(20):
-        s = math.sin(lat)
-        re = R0 / math.sqrt(1.0 - E2 * s * s)
-        c = math.cos(lat)
-        if abs(c) > 1e-8:
-            h = p / c - re
-        else:
-            h = abs(z) - re * (1.0 - E2)
+        re, h = _re_height_nb(lat, p, z)
         new = math.atan2(z, p * (1.0 - E2 * re / (re + h)))
         if abs(new - lat) < 1e-15:
             lat = new
             break
         lat = new
-    s = math.sin(lat)
-    re = R0 / math.sqrt(1.0 - E2 * s * s)
-    c = math.cos(lat)
-    if abs(c) > 1e-8:
-        h = p / c - re
-    else:
-        h = abs(z) - re * (1.0 - E2)
+    re, h = _re_height_nb(lat, p, z)
     return lat, lon, h
 
 

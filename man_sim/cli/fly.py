@@ -11,13 +11,13 @@ from __future__ import annotations
 
 import json
 import platform
-import sys
 import tempfile
 import time
 from pathlib import Path
 
-from man_sim import ROOT, __version__
+from man_sim import ROOT
 from man_sim.errors import ConfigError
+from man_sim.provenance import versions
 
 
 def add_arguments(p) -> None:
@@ -31,15 +31,6 @@ def add_arguments(p) -> None:
     p.add_argument("--replay", type=Path, default=None, metavar="TRUTH",
                    help="with --flightgear: replay a truth.parquet at real time instead of flying")  # fmt: skip
     p.add_argument("--speed", type=float, default=1.0, help="replay/live speed-up factor")
-
-
-def versions() -> dict[str, str]:
-    import jsbsim
-    import numpy
-    import pandas
-
-    return {"man_sim": __version__, "jsbsim": jsbsim.__version__, "numpy": numpy.__version__,
-            "pandas": pandas.__version__, "python": sys.version.split()[0]}  # fmt: skip
 
 
 def main(args) -> int:

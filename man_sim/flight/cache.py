@@ -38,14 +38,19 @@ def truth_key(sc: Scenario, seed: int, xml: Path) -> str:
     return h.hexdigest()[:24]
 
 
+def cache_path(sc: Scenario, seed: int, xml: Path) -> Path:
+    """Where the truth of (sc, seed, aircraft xml) is (or would be) cached."""
+    return cache_dir() / f"{sc.name}_{int(seed)}_{truth_key(sc, seed, xml)}.parquet"
+
+
 def cached_fly(sc: Scenario, seed: int, xml: Path, scenario_path: str = "", use_cache: bool = True,
                fg_out: str | None = None) -> tuple[Truth, bool]:  # fmt: skip
     """The truth of (sc, seed): from the cache if present, else flown (and stored if ok).
     Returns (truth, from_cache)."""
     from man_sim.flight.sortie import fly
 
-    key = truth_key(sc, seed, xml)
-    path = cache_dir() / f"{sc.name}_{seed}_{key}.parquet"
+    path = cache_path(sc, seed, xml)
+    key = path.stem.rsplit("_", 1)[1]
     if use_cache and fg_out is None and path.is_file():
         return Truth.load(path), True
     tr = fly(sc, seed, xml, scenario_path=scenario_path, fg_out=fg_out)

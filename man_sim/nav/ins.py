@@ -113,6 +113,20 @@ def _accel_terms(lat, h, vn, ve, vd):
 
 
 @njit(cache=True)
+def _vel_height_lat(lat, h, vn, ve, vd, rn0, un_x, un_y, un_z, fn_x, fn_y, fn_z,
+                    xi_x, xi_y, xi_z, an, ae, ad, dt):  # fmt: skip
+    """One pass of steps 2-4 (Groves eq. 5.54, 5.56, 5.84-5.86): v(+) from the rotated Δv,
+    the ½ξ×(C Δv) frame-rotation term (ξ = ω_in^n τ) and the gravity/Coriolis/transport terms
+    a, then trapezoidal h and lat. Called as predictor and as corrector."""
+    vn1 = vn + (un_x - 0.5 * (xi_y * fn_z - xi_z * fn_y)) + an * dt
+    ve1 = ve + (un_y - 0.5 * (xi_z * fn_x - xi_x * fn_z)) + ae * dt
+    vd1 = vd + (un_z - 0.5 * (xi_x * fn_y - xi_y * fn_x)) + ad * dt
+    h1 = h - 0.5 * dt * (vd + vd1)
+    lat1 = lat + 0.5 * dt * (vn / (rn0 + h) + vn1 / (rn0 + h1))
+    return vn1, ve1, vd1, h1, lat1
+
+
+@njit(cache=True)
 def ins_step_scalar(lat, lon, h, vn, ve, vd, roll, pitch, yaw,
                     dvx, dvy, dvz, dthx, dthy, dthz, dt):  # fmt: skip
     """One INS step on scalars; returns the 9 new states as a tuple (see module docstring).
@@ -144,11 +158,8 @@ def ins_step_scalar(lat, lon, h, vn, ve, vd, roll, pitch, yaw,
     # predictor
     tn, te, td, an, ae, ad = _rates_accel(s0, c0, rn0, re0, h, vn, ve, vd)
     xi_x, xi_y, xi_z = tn * dt, te * dt, td * dt
-    vn1 = vn + (un_x - 0.5 * (xi_y * fn_z - xi_z * fn_y)) + an * dt
-    ve1 = ve + (un_y - 0.5 * (xi_z * fn_x - xi_x * fn_z)) + ae * dt
-    vd1 = vd + (un_z - 0.5 * (xi_x * fn_y - xi_y * fn_x)) + ad * dt
-    h1 = h - 0.5 * dt * (vd + vd1)
-    lat1 = lat + 0.5 * dt * (vn / (rn0 + h) + vn1 / (rn0 + h1))
+    vn1, ve1, vd1, h1, lat1 = _vel_height_lat(lat, h, vn, ve, vd, rn0, un_x, un_y, un_z,
+                                              fn_x, fn_y, fn_z, xi_x, xi_y, xi_z, an, ae, ad, dt)  # fmt: skip
     # corrector
     latm = 0.5 * (lat + lat1)
     hm = 0.5 * (h + h1)
@@ -158,11 +169,8 @@ def ins_step_scalar(lat, lon, h, vn, ve, vd, roll, pitch, yaw,
     sm, cm, rnm, rem = geo_nb(latm)
     tn, te, td, an, ae, ad = _rates_accel(sm, cm, rnm, rem, hm, vnm, vem, vdm)
     xi_x, xi_y, xi_z = tn * dt, te * dt, td * dt
-    vn1 = vn + (un_x - 0.5 * (xi_y * fn_z - xi_z * fn_y)) + an * dt
-    ve1 = ve + (un_y - 0.5 * (xi_z * fn_x - xi_x * fn_z)) + ae * dt
-    vd1 = vd + (un_z - 0.5 * (xi_x * fn_y - xi_y * fn_x)) + ad * dt
-    h1 = h - 0.5 * dt * (vd + vd1)
-    lat1 = lat + 0.5 * dt * (vn / (rn0 + h) + vn1 / (rn0 + h1))
+    vn1, ve1, vd1, h1, lat1 = _vel_height_lat(lat, h, vn, ve, vd, rn0, un_x, un_y, un_z,
+                                              fn_x, fn_y, fn_z, xi_x, xi_y, xi_z, an, ae, ad, dt)  # fmt: skip
     s1, c1_, rn1, re1 = geo_nb(lat1)
     lon1 = lon + 0.5 * dt * (ve / ((re0 + h) * c0) + ve1 / ((re1 + h1) * c1_))
     b0, b1, b2, b3 = rotvec_to_quat_nb(dthx, dthy, dthz)

@@ -23,8 +23,6 @@ import json
 import os
 import platform
 import socket
-import subprocess
-import sys
 import time
 from contextlib import contextmanager
 from datetime import datetime
@@ -32,8 +30,9 @@ from pathlib import Path
 
 import pandas as pd
 
-from man_sim import ROOT, __version__
+from man_sim import ROOT
 from man_sim.errors import ConfigError
+from man_sim.provenance import git_commit, versions
 from man_sim.study.pipeline import RunKey, Settings, run_one, truth_for
 from man_sim.study.spec import Study
 
@@ -168,30 +167,6 @@ def load_series(outdir: Path, ids: list[str]) -> pd.DataFrame:
 # --------------------------------------------------------------------------- manifest
 
 
-def _git_commit() -> str:
-    try:
-        out = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "HEAD"], capture_output=True,
-                             text=True, timeout=5)  # fmt: skip
-        dirty = subprocess.run(["git", "-C", str(ROOT), "status", "--porcelain", "--untracked-files=no"],
-                               capture_output=True, text=True, timeout=5).stdout.strip()  # fmt: skip
-        return out.stdout.strip() + ("-dirty" if dirty else "") if out.returncode == 0 else ""
-    except (OSError, subprocess.SubprocessError):
-        return ""
-
-
-def versions() -> dict[str, str]:
-    import importlib.metadata as md
-
-    out = {"man_sim": __version__, "python": sys.version.split()[0]}
-    for pkg in ("jsbsim", "numpy", "scipy", "filterpy", "pandas", "joblib", "numba", "pydantic",
-                "dask", "distributed"):  # fmt: skip
-        try:
-            out[pkg] = md.version(pkg)
-        except md.PackageNotFoundError:
-            pass
-    return out
-
-
 def new_outdir(study: Study, out: Path | None) -> Path:
     """``out`` or ``results/<study>/<YYYY-MM-DD_HHMMSS>`` (a suffix if that exists already)."""
     base = (
@@ -211,7 +186,7 @@ def new_outdir(study: Study, out: Path | None) -> Path:
 
 def estimate(study: Study, keys: list[RunKey], jobs: int) -> dict:
     """Grid size and a rough wall-time estimate (s) for --dry-run."""
-    from man_sim.flight.cache import cache_dir, truth_key
+    from man_sim.flight.cache import cache_path
     from man_sim.seeds import int_seed
     from man_sim.study.pipeline import root_seed, scenario_for
 
@@ -221,9 +196,7 @@ def estimate(study: Study, keys: list[RunKey], jobs: int) -> dict:
     for sc_name, seed, wind in flights:
         sc, path = scenario_for(RunKey(sc_name, seed, "ins", "ideal", wind=wind), settings)
         fseed = int_seed(root_seed(settings.study_seed, sc_name, seed), "flight")
-        if not (
-            cache_dir() / f"{sc.name}_{fseed}_{truth_key(sc, fseed, sc.aircraft_xml(path))}.parquet"
-        ).is_file():
+        if not cache_path(sc, fseed, sc.aircraft_xml(path)).is_file():
             to_fly += 1
             fly_s += sc.duration_s * EST_FLIGHT_S_PER_S
     run_s = 0.0
@@ -254,7 +227,7 @@ def sweep(study: Study, study_path: Path, outdir: Path, jobs: int = 1, backend: 
     manifest = json.loads(manifest_path.read_text()) if resume and manifest_path.is_file() else {}
     manifest.update({
         "study": study.model_dump(mode="json"), "study_file": str(study_path),
-        "settings": json.loads(settings.token()), "versions": versions(), "git_commit": _git_commit(),
+        "settings": json.loads(settings.token()), "versions": versions(), "git_commit": git_commit(),
         "host": socket.gethostname(), "platform": platform.platform(), "backend": backend,
         "jobs": jobs, "runs_total": len(keys), "status": "running",
     })  # fmt: skip
