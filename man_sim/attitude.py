@@ -31,7 +31,7 @@ TWO_PI = 2.0 * math.pi
 # =============================================================================================
 # numba scalar kernels (tuples in, tuples out)
 # =============================================================================================
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def wrap_pi_nb(a):
     """Wrap an angle to [-π, π) as ``(a + π) mod 2π − π`` (in-range values are rounded to the
     spacing of π, and a = π → −π).
@@ -45,7 +45,7 @@ def wrap_pi_nb(a):
     return t % TWO_PI - math.pi
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def euler_to_dcm_nb(roll, pitch, yaw):
     """C_b^n as a row-major 9-tuple from Euler 3-2-1 angles (Groves 2013 eq. 2.22)."""
     sr, cr = math.sin(roll), math.cos(roll)
@@ -56,7 +56,7 @@ def euler_to_dcm_nb(roll, pitch, yaw):
             -sp, sr * cp, cr * cp)  # fmt: skip
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def dcm_to_euler_nb(c00, c01, c02, c10, c11, c12, c20, c21, c22):
     """Euler 3-2-1 angles from the elements of C_b^n (Groves 2013 eq. 2.23)."""
     s = -c20
@@ -67,19 +67,24 @@ def dcm_to_euler_nb(c00, c01, c02, c10, c11, c12, c20, c21, c22):
     return math.atan2(c21, c22), math.asin(s), math.atan2(c10, c00)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def euler_to_quat_nb(roll, pitch, yaw):
     """q_b^n (w, x, y, z) from Euler 3-2-1 angles (Groves 2013 eq. 2.39)."""
-    sr, cr = math.sin(0.5 * roll), math.cos(0.5 * roll)
-    sp, cp = math.sin(0.5 * pitch), math.cos(0.5 * pitch)
-    sy, cy = math.sin(0.5 * yaw), math.cos(0.5 * yaw)
+    return euler_to_quat_sc_nb(math.sin(0.5 * roll), math.cos(0.5 * roll),
+                               math.sin(0.5 * pitch), math.cos(0.5 * pitch),
+                               math.sin(0.5 * yaw), math.cos(0.5 * yaw))  # fmt: skip
+
+
+@njit(cache=True, error_model="numpy")
+def euler_to_quat_sc_nb(sr, cr, sp, cp, sy, cy):
+    """:func:`euler_to_quat_nb` from sin/cos of the *half* angles φ/2, θ/2, ψ/2."""
     return (cr * cp * cy + sr * sp * sy,
             sr * cp * cy - cr * sp * sy,
             cr * sp * cy + sr * cp * sy,
             cr * cp * sy - sr * sp * cy)  # fmt: skip
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def quat_to_euler_nb(w, x, y, z):
     """Euler 3-2-1 angles from q_b^n (Groves 2013 eq. 2.38)."""
     s = 2.0 * (w * y - z * x)
@@ -92,7 +97,7 @@ def quat_to_euler_nb(w, x, y, z):
     return roll, math.asin(s), yaw
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def quat_mult_nb(a0, a1, a2, a3, b0, b1, b2, b3):
     """Hamilton product a ⊗ b (Groves 2013 eq. 2.36)."""
     return (a0 * b0 - a1 * b1 - a2 * b2 - a3 * b3,
@@ -101,7 +106,7 @@ def quat_mult_nb(a0, a1, a2, a3, b0, b1, b2, b3):
             a0 * b3 + a1 * b2 - a2 * b1 + a3 * b0)  # fmt: skip
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def rotvec_to_quat_nb(ax, ay, az):
     """Quaternion of the rotation vector α (exact exponential map, Groves eq. 5.75 / E.4)."""
     a2 = ax * ax + ay * ay + az * az
@@ -116,7 +121,7 @@ def rotvec_to_quat_nb(ax, ay, az):
     return c, s * ax, s * ay, s * az
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def quat_rotate_nb(w, x, y, z, vx, vy, vz):
     """q ⊗ v ⊗ q* for a unit quaternion (resolves body vector v in the reference frame)."""
     # t = 2 q_vec × v ; v' = v + w t + q_vec × t
@@ -128,7 +133,15 @@ def quat_rotate_nb(w, x, y, z, vx, vy, vz):
             vz + w * tz + (x * ty - y * tx))  # fmt: skip
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
+def quat_to_dcm_nb(w, x, y, z):
+    """C (row-major 9-tuple) of a unit quaternion (Groves 2013 eq. 2.34); for q_b^n it is C_b^n."""
+    return (1.0 - 2.0 * (y * y + z * z), 2.0 * (x * y - w * z), 2.0 * (x * z + w * y),
+            2.0 * (x * y + w * z), 1.0 - 2.0 * (x * x + z * z), 2.0 * (y * z - w * x),
+            2.0 * (x * z - w * y), 2.0 * (y * z + w * x), 1.0 - 2.0 * (x * x + y * y))  # fmt: skip
+
+
+@njit(cache=True, error_model="numpy")
 def quat_normalize_nb(w, x, y, z):
     """Unit quaternion with non-negative scalar part."""
     n = math.sqrt(w * w + x * x + y * y + z * z)
@@ -137,7 +150,7 @@ def quat_normalize_nb(w, x, y, z):
     return w / n, x / n, y / n, z / n
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def euler_rate_matrix_nb(roll, pitch):
     """E(φ, θ) of thesis eq. 2.29 (Φ̇ = E ω_nb^b) as a row-major 9-tuple."""
     sr, cr = math.sin(roll), math.cos(roll)
@@ -214,13 +227,7 @@ def quat_conj(q) -> np.ndarray:
 def quat_to_dcm(q) -> np.ndarray:
     """C (3, 3) of a unit quaternion (Groves 2013 eq. 2.34)."""
     w, x, y, z = (float(v) for v in q)
-    return np.array(
-        [
-            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
-        ]
-    )
+    return np.array(quat_to_dcm_nb(w, x, y, z)).reshape(3, 3)
 
 
 def dcm_to_quat(c) -> np.ndarray:
@@ -259,7 +266,7 @@ def euler_rate_matrix(roll, pitch) -> np.ndarray:
     return np.array(euler_rate_matrix_nb(float(roll), float(pitch))).reshape(3, 3)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def quat_to_rotvec_nb(w, x, y, z):
     """Rotation vector (log map) of a unit quaternion, angle in [0, π]."""
     if w < 0.0:
@@ -272,7 +279,7 @@ def quat_to_rotvec_nb(w, x, y, z):
     return k * x, k * y, k * z
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def compose_rotvecs(rv):
     """Rotation vector of the successive body rotations ``rv`` (k, 3) (first row first):
     log(q(rv_0) ⊗ q(rv_1) ⊗ …). For a truth logger that wants the *coning-compensated*

@@ -56,26 +56,22 @@ _K_SOM = (RP * _GP_SOM) / (R0 * _GE_SOM) - 1.0
 # =============================================================================================
 # numba scalar kernels
 # =============================================================================================
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def radii_nb(lat):
     """(RN, RE): meridian and transverse radii of curvature (m), thesis eq. 2.33-2.34.
 
     Groves (2013) eq. 2.105-2.106: RN = R0(1-e²)/(1-e² sin²L)^{3/2}, RE = R0/sqrt(1-e² sin²L).
     """
-    s = math.sin(lat)
-    d = 1.0 - E2 * s * s
-    re = R0 / math.sqrt(d)
-    rn = re * (1.0 - E2) / d
-    return rn, re
+    return radii_sin_nb(math.sin(lat))
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def earth_rate_ned_nb(lat):
     """ω_ie^n = ω_ie (cos L, 0, -sin L) (rad/s); the skew matrix of it is thesis eq. 2.32."""
     return OMEGA_IE * math.cos(lat), 0.0, -OMEGA_IE * math.sin(lat)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def transport_rate_nb(lat, h, vn, ve):
     """ω_en^n, the transport rate (rad/s), thesis eq. 2.31 / Groves (2013) eq. 5.44.
 
@@ -85,7 +81,7 @@ def transport_rate_nb(lat, h, vn, ve):
     return ve / (re + h), -vn / (rn + h), -ve * math.tan(lat) / (re + h)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def geodetic_to_ecef_nb(lat, lon, h):
     """ECEF position (m) of geodetic (lat, lon, h), Groves (2013) eq. 2.112."""
     rn, re = radii_nb(lat)
@@ -94,7 +90,7 @@ def geodetic_to_ecef_nb(lat, lon, h):
             ((1.0 - E2) * re + h) * math.sin(lat))  # fmt: skip
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _re_height_nb(lat, p, z):
     """(R_E, h) of a latitude estimate for an ECEF point at axis distance p and height z
     (near the poles, where cos L -> 0, h from z)."""
@@ -106,7 +102,7 @@ def _re_height_nb(lat, p, z):
     return re, abs(z) - re * (1.0 - E2)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def ecef_to_geodetic_nb(x, y, z):
     """Geodetic (lat, lon, h) of an ECEF position (iterated to convergence, < 1e-12 rad)."""
     lon = math.atan2(y, x)
@@ -124,7 +120,7 @@ def ecef_to_geodetic_nb(x, y, z):
     return lat, lon, h
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def gravitation_ecef_nb(x, y, z):
     """J2 gravitation γ^e (m/s²) in ECEF at position (x, y, z) — JSBSim's ``GetGravityJ2``.
 
@@ -132,15 +128,17 @@ def gravitation_ecef_nb(x, y, z):
     """
     r2 = x * x + y * y + z * z
     r = math.sqrt(r2)
-    sl2 = (z / r) ** 2
-    pre = 1.5 * J2 * (A_JSB / r) ** 2
+    zr = z / r
+    ar = A_JSB / r
+    sl2 = zr * zr
+    pre = 1.5 * J2 * (ar * ar)
     gm_r3 = GM / (r2 * r)
     kxy = 1.0 + pre * (1.0 - 5.0 * sl2)
     kz = 1.0 + pre * (3.0 - 5.0 * sl2)
     return -gm_r3 * kxy * x, -gm_r3 * kxy * y, -gm_r3 * kz * z
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def gravity_ecef_nb(x, y, z):
     """Gravity g^e = γ^e - ω_ie × (ω_ie × r^e) (m/s²), Groves (2013) eq. 2.132."""
     gx, gy, gz = gravitation_ecef_nb(x, y, z)
@@ -148,7 +146,7 @@ def gravity_ecef_nb(x, y, z):
     return gx + w2 * x, gy + w2 * y, gz
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def gravity_ned_nb(lat, h):
     """Gravity g^n (N, E, D) (m/s²) at geodetic latitude/height: JSBSim's J2 gravitation plus
     centrifugal, resolved in local NED (Groves 2013 eq. 2.133). Independent of longitude;
@@ -157,17 +155,25 @@ def gravity_ned_nb(lat, h):
     return gravity_ned_sc_nb(sl, cl, re, h)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def geo_nb(lat):
     """(sin L, cos L, RN, RE) of a latitude: the trig computed once for callers that need
     several of radii, Earth rate and gravity at one latitude (same expressions as radii_nb)."""
     s = math.sin(lat)
+    rn, re = radii_sin_nb(s)
+    return s, math.cos(lat), rn, re
+
+
+@njit(cache=True, error_model="numpy")
+def radii_sin_nb(s):
+    """(RN, RE) (m) from s = sin L (thesis eq. 2.33-2.34, Groves 2013 eq. 2.105-2.106), for
+    callers that already hold sin L (:func:`radii_nb`, :func:`geo_nb`, the MAN kernel)."""
     d = 1.0 - E2 * s * s
     re = R0 / math.sqrt(d)
-    return s, math.cos(lat), re * (1.0 - E2) / d, re
+    return re * (1.0 - E2) / d, re
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def gravity_ned_sc_nb(sl, cl, re, h):
     """:func:`gravity_ned_nb` from sin L, cos L and RE (bit-identical: the same operations as
     geodetic_to_ecef_nb(lat, 0, h) → gravity_ecef_nb → NED, with the lon = 0 terms dropped,
@@ -176,15 +182,17 @@ def gravity_ned_sc_nb(sl, cl, re, h):
     z = ((1.0 - E2) * re + h) * sl
     r2 = x * x + z * z
     r = math.sqrt(r2)
-    sl2 = (z / r) ** 2
-    pre = 1.5 * J2 * (A_JSB / r) ** 2
+    zr = z / r
+    ar = A_JSB / r
+    sl2 = zr * zr
+    pre = 1.5 * J2 * (ar * ar)
     gm_r3 = GM / (r2 * r)
     gx = -gm_r3 * (1.0 + pre * (1.0 - 5.0 * sl2)) * x + OMEGA_IE * OMEGA_IE * x
     gz = -gm_r3 * (1.0 + pre * (3.0 - 5.0 * sl2)) * z
     return -sl * gx + cl * gz, 0.0, -cl * gx - sl * gz
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def ned_to_ecef_dcm_nb(lat, lon):
     """C_n^e (row-major 9-tuple): NED → ECEF rotation, Groves (2013) eq. 2.150 transposed."""
     sl, cl = math.sin(lat), math.cos(lat)

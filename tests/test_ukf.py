@@ -196,3 +196,66 @@ def test_missing_air_data_rows(case):
     assert res.status == "ok"
     assert np.isnan(res.innov[10:20, 12]).all() and np.isfinite(res.innov[20:, 12]).all()
     assert np.isfinite(res.innov[1:, :12]).all()
+
+
+# --- the generic UKF machinery against filterpy on a well-conditioned nonlinear model -------
+# The MAN comparison above is limited by the MAN model's own round-off floor; on a model whose
+# arithmetic is well conditioned the same kernels (sigma_points_nb, unscented_mean_cov_nb,
+# ukf_update_nb — exactly what man_kernel calls) equal filterpy to 1e-9 σ and far below.
+def _vdp_f(x, dt):
+    """Two coupled Van der Pol oscillators, one RK2 step (nonlinear f)."""
+
+    def d(y):
+        return np.array([y[1], 1.5 * (1 - y[0] ** 2) * y[1] - y[0] + 0.3 * y[2],
+                         y[3], 0.8 * (1 - y[2] ** 2) * y[3] - 2.0 * y[2] + 0.2 * y[0] * y[1]])  # fmt: skip
+
+    return x + dt * d(x + 0.5 * dt * d(x))
+
+
+def _vdp_h(x):
+    return np.array([x[0], x[0] * x[2], np.sin(x[1]), x[3] ** 2 + x[1]])
+
+
+@pytest.mark.parametrize("alpha", [0.5, 1.0])
+def test_ukf_kernels_equal_filterpy_1e9(alpha):
+    from filterpy.kalman import MerweScaledSigmaPoints, UnscentedKalmanFilter
+
+    from man_sim.nav.ukf import ukf_update_nb, unscented_mean_cov_nb, update_work
+
+    n, m, dt = 4, 4, 0.05
+    rng = np.random.default_rng(11)
+    q = np.array([1e-4, 4e-4, 1e-4, 4e-4])
+    r = np.array([0.01, 0.02, 0.01, 0.05])
+    xt = np.array([1.0, 0.0, -0.5, 0.3])
+    zs = []
+    for _ in range(100):
+        xt = _vdp_f(xt, dt) + np.sqrt(q) * rng.standard_normal(n)
+        zs.append(_vdp_h(xt) + np.sqrt(r) * rng.standard_normal(m))
+    x0, P0 = np.array([0.8, 0.2, -0.3, 0.0]), np.diag([0.1, 0.1, 0.1, 0.1])
+
+    pts = MerweScaledSigmaPoints(n, alpha=alpha, beta=2.0, kappa=0.0)
+    ukf = UnscentedKalmanFilter(dim_x=n, dim_z=m, dt=dt, fx=_vdp_f, hx=_vdp_h, points=pts)
+    ukf.x, ukf.P, ukf.Q, ukf.R = x0.copy(), P0.copy(), np.diag(q), np.diag(r)
+    Wm, Wc, lam = merwe_weights(n, alpha)
+    x, P = x0.copy(), P0.copy()
+    U, S, Sf, D = (np.empty((n, n)), np.empty((2 * n + 1, n)), np.empty((2 * n + 1, n)),
+                   np.empty((2 * n + 1, n)))  # fmt: skip
+    work, innov = update_work(n, m), np.empty(m)
+    ex, ep = 0.0, 0.0
+    for z in zs:
+        ukf.predict()
+        assert sigma_points_nb(x, P, lam, U, S)
+        for i in range(2 * n + 1):
+            Sf[i] = _vdp_f(S[i], dt)
+        unscented_mean_cov_nb(Wm, Wc, Sf, -1, x, P, D, q)
+        # filterpy 2.0 re-draws the sigma points from (x⁻, P⁻) at the end of predict() and
+        # runs h on those (the MAN kernel keeps the propagated ones; see filterpy_reference)
+        assert sigma_points_nb(x, P, lam, U, S)
+        Hz = np.array([_vdp_h(s) for s in S])
+        assert ukf_update_nb(x, P, S - x, Hz, m, z, r, Wm, Wc, work, innov)
+        ukf.update(z)
+        sig = np.sqrt(np.diag(ukf.P))
+        ex = max(ex, (np.abs(x - ukf.x) / sig).max())
+        ep = max(ep, (np.abs(P - ukf.P) / np.sqrt(np.outer(np.diag(ukf.P), np.diag(ukf.P)))).max())
+    print(f"alpha={alpha}: max |x - x_fp|/sigma = {ex:.2e}, max |dP|/sqrt(Pii Pjj) = {ep:.2e}")
+    assert ex < 1e-9 and ep < 1e-9

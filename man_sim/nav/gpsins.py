@@ -233,7 +233,7 @@ class GpsInsResult:
 # =============================================================================================
 # numba kernel
 # =============================================================================================
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _system_matrix(F, lat, h, vn, ve, vd, C, fn_x, fn_y, fn_z):
     """Fill F (15, 15) in place (Groves §14.2.4, eq. 14.63 ff., metres form; see module docstring).
 
@@ -315,7 +315,7 @@ def _system_matrix(F, lat, h, vn, ve, vd, C, fn_x, fn_y, fn_z):
     F[1, 1] = -vd / reh - tl * vn / rnh
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _chol_solve_pd(S, B):
     """X = S⁻¹ B for symmetric S (m, m), B (m, n) via Cholesky; (X, ok). ok False if S not PD."""
     m = S.shape[0]
@@ -349,7 +349,7 @@ def _chol_solve_pd(S, B):
     return X, True
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def gpsins_kernel(t, dv, dth, gps_t, gps_pos, gps_vel, gps_valid, x0, P0, qpsd, rdiag, n):
     """The whole EKF run over rows 0..n-1 (see module docstring).
 

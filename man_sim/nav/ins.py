@@ -60,9 +60,9 @@ from man_sim.attitude import (
     quat_normalize_nb,
     quat_rotate_nb,
     quat_to_euler_nb,
-    rotvec_to_quat_nb,
 )
-from man_sim.earth import OMEGA_IE, geo_nb, gravity_ned_sc_nb
+from man_sim.earth import OMEGA_IE, geo_nb, gravity_ned_sc_nb, radii_sin_nb
+from man_sim.trig import sincos_near_nb
 
 #: Names of the 9 INS states, in order.
 STATE_NAMES: tuple[str, ...] = (
@@ -78,7 +78,7 @@ STATE_NAMES: tuple[str, ...] = (
 )
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _rates_accel(sl, cl, rn, re, h, vn, ve, vd):
     wie_n, wie_e, wie_d = OMEGA_IE * cl, 0.0, -OMEGA_IE * sl
     wen_n, wen_e, wen_d = ve / (re + h), -vn / (rn + h), -ve * (sl / cl) / (re + h)
@@ -96,7 +96,7 @@ def _rates_accel(sl, cl, rn, re, h, vn, ve, vd):
     )
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _rates(lat, h, vn, ve):
     """(ω_ie^n, ω_en^n) as 6 scalars (thesis eq. 2.31-2.32); used by the GPS/INS Jacobian."""
     sl, cl, rn, re = geo_nb(lat)
@@ -104,7 +104,7 @@ def _rates(lat, h, vn, ve):
             ve / (re + h), -vn / (rn + h), -ve * (sl / cl) / (re + h))  # fmt: skip
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _accel_terms(lat, h, vn, ve, vd):
     """g^n − (ω_en^n + 2ω_ie^n) × v^n (m/s²): the non-specific-force part of eq. 2.28."""
     sl, cl, rn, re = geo_nb(lat)
@@ -112,7 +112,7 @@ def _accel_terms(lat, h, vn, ve, vd):
     return r[3], r[4], r[5]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _vel_height_lat(lat, h, vn, ve, vd, rn0, un_x, un_y, un_z, fn_x, fn_y, fn_z,
                     xi_x, xi_y, xi_z, an, ae, ad, dt):  # fmt: skip
     """One pass of steps 2-4 (Groves eq. 5.54, 5.56, 5.84-5.86): v(+) from the rotated Δv,
@@ -126,23 +126,56 @@ def _vel_height_lat(lat, h, vn, ve, vd, rn0, un_x, un_y, un_z, fn_x, fn_y, fn_z,
     return vn1, ve1, vd1, h1, lat1
 
 
-@njit(cache=True)
-def ins_step_scalar(lat, lon, h, vn, ve, vd, roll, pitch, yaw,
-                    dvx, dvy, dvz, dthx, dthy, dthz, dt):  # fmt: skip
-    """One INS step on scalars; returns the 9 new states as a tuple (see module docstring).
+@njit(cache=True, error_model="numpy")
+def rotation_terms(a2):
+    """Functions of a rotation angle a from a² alone: (a1, a2c, cos(a/2), sin(a/2)/a) with
+    a1 = (1−cos a)/a², a2c = (1−sin a/a)/a² (Groves 2013 eq. 5.86) and the exponential-map
+    quaternion terms (Groves eq. 5.75 / E.4): :func:`rotation_series` for a ≤ 0.2 rad, libm
+    beyond."""
+    if a2 < ROT_SERIES_MAX2:
+        return rotation_series(a2)
+    a = math.sqrt(a2)
+    return (
+        (1.0 - math.cos(a)) / a2,
+        (1.0 - math.sin(a) / a) / a2,
+        math.cos(0.5 * a),
+        math.sin(0.5 * a) / a,
+    )
 
-    sin/cos/RN/RE are evaluated once at each of the three latitudes used (start, mid-interval,
-    end); the results are bit-identical to evaluating them in each helper.
+
+#: a² below which :func:`rotation_series` is exact to rounding (a ≤ 0.2 rad per step)
+ROT_SERIES_MAX2: float = 0.04
+
+
+@njit(cache=True, error_model="numpy")
+def rotation_series(a2):
+    """:func:`rotation_terms` by Taylor series in a² (valid for a² < ROT_SERIES_MAX2: the next
+    term is < 1e-19 relative, i.e. exact to rounding; no sqrt/sin/cos, so it vectorises)."""
+    c1 = 0.5 - a2 * (1.0 / 24.0 - a2 * (1.0 / 720.0 - a2 * (1.0 / 40320.0 - a2 * (
+        1.0 / 3628800.0 - a2 * (1.0 / 479001600.0)))))  # fmt: skip
+    c2 = 1.0 / 6.0 - a2 * (1.0 / 120.0 - a2 * (1.0 / 5040.0 - a2 * (1.0 / 362880.0 - a2 * (
+        1.0 / 39916800.0 - a2 * (1.0 / 6227020800.0)))))  # fmt: skip
+    x = 0.25 * a2
+    ch = 1.0 - x * 0.5 * (1.0 - x * (1.0 / 12.0) * (1.0 - x * (1.0 / 30.0) * (
+        1.0 - x * (1.0 / 56.0) * (1.0 - x * (1.0 / 90.0)))))  # fmt: skip
+    sh = 0.5 * (1.0 - x * (1.0 / 6.0) * (1.0 - x * (1.0 / 20.0) * (1.0 - x * (1.0 / 42.0) * (
+        1.0 - x * (1.0 / 72.0) * (1.0 - x * (1.0 / 110.0))))))  # fmt: skip
+    return c1, c2, ch, sh
+
+
+@njit(cache=True, error_model="numpy")
+def ins_step_sc(lat, lon, h, vn, ve, vd, sl, cl, q0, q1, q2, q3,
+                dvx, dvy, dvz, dthx, dthy, dthz, dt):  # fmt: skip
+    """One INS step (module docstring) from sin/cos of the latitude (``sl``, ``cl``) and the
+    attitude as the unit quaternion q_b^n; returns ``(lat, lon, h, vN, vE, vD, q0..q3)`` after
+    the step, the quaternion normalised with q0 ≥ 0.
+
+    sin/cos at the mid-interval and final latitudes come from (sl, cl) by the angle-addition
+    series (:func:`man_sim.trig.sincos_near_nb`, exact to rounding), RN/RE from sin L; the
+    rotation-vector functions of Δθ and ξ from :func:`rotation_terms`. With ``sl, cl`` the
+    caller's, the sigma points of the MAN filter share them (:mod:`man_sim.nav.man`).
     """
-    q0, q1, q2, q3 = euler_to_quat_nb(roll, pitch, yaw)
-    a2 = dthx * dthx + dthy * dthy + dthz * dthz
-    if a2 < 1e-8:
-        c1 = 0.5 - a2 / 24.0 + a2 * a2 / 720.0
-        c2 = 1.0 / 6.0 - a2 / 120.0 + a2 * a2 / 5040.0
-    else:
-        a = math.sqrt(a2)
-        c1 = (1.0 - math.cos(a)) / a2
-        c2 = (1.0 - math.sin(a) / a) / a2
+    c1, c2, bc, bs = rotation_terms(dthx * dthx + dthy * dthy + dthz * dthz)
     cx = dthy * dvz - dthz * dvy
     cy = dthz * dvx - dthx * dvz
     cz = dthx * dvy - dthy * dvx
@@ -154,7 +187,8 @@ def ins_step_scalar(lat, lon, h, vn, ve, vd, roll, pitch, yaw,
     ubz = dvz + c1 * cz + c2 * ccz
     un_x, un_y, un_z = quat_rotate_nb(q0, q1, q2, q3, ubx, uby, ubz)
     fn_x, fn_y, fn_z = quat_rotate_nb(q0, q1, q2, q3, dvx, dvy, dvz)
-    s0, c0, rn0, re0 = geo_nb(lat)
+    s0, c0 = sl, cl
+    rn0, re0 = radii_sin_nb(s0)
     # predictor
     tn, te, td, an, ae, ad = _rates_accel(s0, c0, rn0, re0, h, vn, ve, vd)
     xi_x, xi_y, xi_z = tn * dt, te * dt, td * dt
@@ -166,23 +200,37 @@ def ins_step_scalar(lat, lon, h, vn, ve, vd, roll, pitch, yaw,
     vnm = 0.5 * (vn + vn1)
     vem = 0.5 * (ve + ve1)
     vdm = 0.5 * (vd + vd1)
-    sm, cm, rnm, rem = geo_nb(latm)
+    sm, cm = sincos_near_nb(latm, s0, c0, latm - lat)
+    rnm, rem = radii_sin_nb(sm)
     tn, te, td, an, ae, ad = _rates_accel(sm, cm, rnm, rem, hm, vnm, vem, vdm)
     xi_x, xi_y, xi_z = tn * dt, te * dt, td * dt
     vn1, ve1, vd1, h1, lat1 = _vel_height_lat(lat, h, vn, ve, vd, rn0, un_x, un_y, un_z,
                                               fn_x, fn_y, fn_z, xi_x, xi_y, xi_z, an, ae, ad, dt)  # fmt: skip
-    s1, c1_, rn1, re1 = geo_nb(lat1)
+    s1, c1_ = sincos_near_nb(lat1, s0, c0, lat1 - lat)
+    re1 = radii_sin_nb(s1)[1]
     lon1 = lon + 0.5 * dt * (ve / ((re0 + h) * c0) + ve1 / ((re1 + h1) * c1_))
-    b0, b1, b2, b3 = rotvec_to_quat_nb(dthx, dthy, dthz)
-    r0, r1, r2, r3 = quat_mult_nb(q0, q1, q2, q3, b0, b1, b2, b3)
-    n0, n1, n2, n3 = rotvec_to_quat_nb(-xi_x, -xi_y, -xi_z)
-    r0, r1, r2, r3 = quat_mult_nb(n0, n1, n2, n3, r0, r1, r2, r3)
+    # attitude: q(−ξ) ⊗ q ⊗ q(Δθ) (Groves eq. 5.75-5.77)
+    r0, r1, r2, r3 = quat_mult_nb(q0, q1, q2, q3, bc, bs * dthx, bs * dthy, bs * dthz)
+    _, _, nc, ns = rotation_terms(xi_x * xi_x + xi_y * xi_y + xi_z * xi_z)
+    r0, r1, r2, r3 = quat_mult_nb(nc, -ns * xi_x, -ns * xi_y, -ns * xi_z, r0, r1, r2, r3)
     r0, r1, r2, r3 = quat_normalize_nb(r0, r1, r2, r3)
+    return lat1, lon1, h1, vn1, ve1, vd1, r0, r1, r2, r3
+
+
+@njit(cache=True, error_model="numpy")
+def ins_step_scalar(lat, lon, h, vn, ve, vd, roll, pitch, yaw,
+                    dvx, dvy, dvz, dthx, dthy, dthz, dt):  # fmt: skip
+    """One INS step on scalars; returns the 9 new states as a tuple (see module docstring):
+    :func:`ins_step_sc` with sin/cos L and the quaternion of the Euler angles."""
+    q0, q1, q2, q3 = euler_to_quat_nb(roll, pitch, yaw)
+    lat1, lon1, h1, vn1, ve1, vd1, r0, r1, r2, r3 = ins_step_sc(
+        lat, lon, h, vn, ve, vd, math.sin(lat), math.cos(lat), q0, q1, q2, q3,
+        dvx, dvy, dvz, dthx, dthy, dthz, dt)  # fmt: skip
     roll1, pitch1, yaw1 = quat_to_euler_nb(r0, r1, r2, r3)
     return lat1, lon1, h1, vn1, ve1, vd1, roll1, pitch1, yaw1
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def ins_step(x9, dv3, dth3, dt):
     """One strapdown step: ``x9`` (9,) → new (9,) array, from increments ``dv3`` (m/s) and
     ``dth3`` (rad) over ``dt`` (s). Pure function; the output array is the only allocation."""
@@ -194,7 +242,7 @@ def ins_step(x9, dv3, dth3, dt):
     return out
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def ins_step_batch_into(X, DV, DTH, dt, out):
     """Batched step in place: ``X`` (n, 9), ``DV`` and ``DTH`` (n, 3) → ``out`` (n, 9).
     ``out`` may be ``X`` itself. For sigma points (each may carry its own rates → Δθ)."""
@@ -217,7 +265,7 @@ def ins_step_batch(X, dv, dth, dt) -> np.ndarray:
     return ins_step_batch_into(X, DV, DTH, float(dt), np.empty((n, 9)))
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _run_ins_kernel(x0, t, dv, dth):
     n = t.shape[0]
     out = np.empty((n, 9))

@@ -57,8 +57,8 @@ import numpy as np
 from numba import njit
 
 from man_sim.airframe import Airframe
-from man_sim.attitude import euler_to_dcm_nb
-from man_sim.nav.ins import ins_step_scalar
+from man_sim.attitude import euler_to_dcm_nb, euler_to_quat_sc_nb, quat_to_dcm_nb, quat_to_euler_nb
+from man_sim.nav.ins import ins_step_sc
 from man_sim.nav.ukf import (
     merwe_weights,
     sigma_points_nb,
@@ -68,7 +68,8 @@ from man_sim.nav.ukf import (
     wrap_angle,
     wrap_angle_nb,
 )
-from man_sim.nav.vdm import VDM, vdm_step_nb
+from man_sim.nav.vdm import VDM, vdm_soa_work, vdm_step_soa_nb
+from man_sim.trig import sincos_pm_nb
 
 #: State names, in order.
 STATE_NAMES: tuple[str, ...] = (
@@ -129,7 +130,7 @@ def tuning(name: str = "man-sim", dt: float = 0.01) -> tuple[np.ndarray, np.ndar
     raise ValueError(f"unknown tuning {name!r}; expected 'thesis' or 'man-sim'")
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _h_sigma(xf, y, wind, use_air, use_alt, out):
     """Predicted measurements for one sigma point (χ_f = INS, y = VDM of the prior) into
     ``out``, compactly: rows 0-8 always, then u v w if ``use_air``, then h if ``use_alt``
@@ -145,7 +146,7 @@ def _h_sigma(xf, y, wind, use_air, use_alt, out):
     return m
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _h_core(xf, y, out):
     """Rows 0-8 of h: v_INS − v_VDM, wrap(Φ_INS − Φ_VDM), p q r of χ_f (eq. 2.36-2.37)."""
     for i in range(3):
@@ -156,17 +157,52 @@ def _h_core(xf, y, out):
         out[6 + i] = xf[9 + i]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _h_air(xf, wind, out, j):
     """u v w = C_n^b (vⁿ − wⁿ) of χ_f into out[j:j+3] (eq. 2.38-2.40)."""
-    c00, c01, c02, c10, c11, c12, c20, c21, c22 = euler_to_dcm_nb(xf[6], xf[7], xf[8])
+    _h_air_dcm(euler_to_dcm_nb(xf[6], xf[7], xf[8]), xf, wind, out, j)
+
+
+@njit(cache=True, error_model="numpy")
+def _h_air_dcm(c, xf, wind, out, j):
+    """:func:`_h_air` with C_b^n (row-major 9-tuple) given (the kernel has it from the INS
+    quaternion, no trig)."""
+    c00, c01, c02, c10, c11, c12, c20, c21, c22 = c
     an, ae, ad = xf[3] - wind[0], xf[4] - wind[1], xf[5] - wind[2]
     out[j] = c00 * an + c10 * ae + c20 * ad
     out[j + 1] = c01 * an + c11 * ae + c21 * ad
     out[j + 2] = c02 * an + c12 * ae + c22 * ad
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
+def sigma_trig_nb(x, U, TR):
+    """sin/cos of the latitude and of the *half* Euler angles at every Merwe sigma point into
+    ``TR`` (8, 2n+1) = [sin L, cos L, sin φ/2, cos φ/2, sin θ/2, cos θ/2, sin ψ/2, cos ψ/2].
+
+    ``U`` is the upper factor :func:`~man_sim.nav.ukf.sigma_points_nb` left (χ_{k+1} = x + U[k],
+    χ_{n+k+1} = x − U[k]). The central values come from libm; the pair x ± U[k, j] shares one
+    sin/cos of U[k, j] through the angle-addition formula (:func:`man_sim.trig.sincos_pm_nb`),
+    and rows k > j of the triangular U leave state j at the central value. 27 sin/cos pairs
+    instead of 100 per step; the values equal libm's at the sigma points to a few ulp.
+    """
+    n = x.shape[0]
+    for c in range(4):
+        j = 0 if c == 0 else 5 + c
+        f = 1.0 if c == 0 else 0.5
+        s0, c0 = math.sin(f * x[j]), math.cos(f * x[j])
+        TR[2 * c, 0], TR[2 * c + 1, 0] = s0, c0
+        for k in range(n):
+            u = U[k, j] if k <= j else 0.0
+            if u == 0.0:
+                TR[2 * c, k + 1], TR[2 * c + 1, k + 1] = s0, c0
+                TR[2 * c, n + k + 1], TR[2 * c + 1, n + k + 1] = s0, c0
+            else:
+                sp_, cp_, sm_, cm_ = sincos_pm_nb(s0, c0, f * u)
+                TR[2 * c, k + 1], TR[2 * c + 1, k + 1] = sp_, cp_
+                TR[2 * c, n + k + 1], TR[2 * c + 1, n + k + 1] = sm_, cm_
+
+
+@njit(cache=True, error_model="numpy")
 def man_kernel(t, dv, gyro, ctrl, rho, tas, alpha, beta, hbaro, x0, P0, Qd, Rd,
                use_air, use_alt, wind, cv, pv, J, Jinv, Wm, Wc, lam):  # fmt: skip
     """The whole MAN run (see module docstring). Returns (X, Pdiag, innov, code, k_fail).
@@ -188,29 +224,44 @@ def man_kernel(t, dv, gyro, ctrl, rho, tas, alpha, beta, hbaro, x0, P0, Qd, Rd,
     U = np.empty((n, n))
     Sg = np.empty((ns, n))
     Sf = np.empty((ns, n))
+    TR = np.empty((8, ns))
+    FT = np.empty((10, ns))
+    XT = np.empty((n, ns))
+    T = np.empty((8, ns))
+    YT = np.empty((n, ns))
+    VW = vdm_soa_work(ns)
     DX = np.empty((ns, n))
-    Yv = np.empty((ns, n))
     Hz = np.empty((ns, 13))
     z = np.zeros(13)
     Rm = np.empty(13)
     innov = np.empty(13)
     rows = np.empty(13, dtype=np.int64)
-    work = np.empty((2, n))
     uwork = update_work(n, 13)
     u4 = np.empty(4)
     for k in range(1, N):
         dt = t[k] - t[k - 1]
         if not sigma_points_nb(x, P, lam, U, Sg):
             return X, Pd, INN, 1, k
+        sigma_trig_nb(x, U, TR)
+        # state-major copy of the sigma points (the VDM passes vectorise over them)
+        for s in range(ns):
+            for i in range(n):
+                XT[i, s] = Sg[s, i]
         # f: INS with the sigma point's own rates for attitude (eq. 2.35)
         for s in range(ns):
-            r = ins_step_scalar(Sg[s, 0], Sg[s, 1], Sg[s, 2], Sg[s, 3], Sg[s, 4], Sg[s, 5],
-                                Sg[s, 6], Sg[s, 7], Sg[s, 8], dv[k, 0], dv[k, 1], dv[k, 2],
-                                Sg[s, 9] * dt, Sg[s, 10] * dt, Sg[s, 11] * dt, dt)  # fmt: skip
-            for i in range(9):
-                Sf[s, i] = r[i]
+            q0, q1, q2, q3 = euler_to_quat_sc_nb(TR[2, s], TR[3, s], TR[4, s], TR[5, s],
+                                                 TR[6, s], TR[7, s])  # fmt: skip
+            r = ins_step_sc(XT[0, s], XT[1, s], XT[2, s], XT[3, s], XT[4, s], XT[5, s],
+                            TR[0, s], TR[1, s], q0, q1, q2, q3, dv[k, 0], dv[k, 1], dv[k, 2],
+                            XT[9, s] * dt, XT[10, s] * dt, XT[11, s] * dt, dt)  # fmt: skip
+            for i in range(10):
+                FT[i, s] = r[i]
+        for s in range(ns):
+            for i in range(6):
+                Sf[s, i] = FT[i, s]
+            Sf[s, 6], Sf[s, 7], Sf[s, 8] = quat_to_euler_nb(FT[6, s], FT[7, s], FT[8, s], FT[9, s])
             for i in range(9, 12):
-                Sf[s, i] = Sg[s, i]
+                Sf[s, i] = XT[i, s]
         # x⁻, P⁻ (yaw unwrapped about the central point for the mean, residuals wrapped)
         unscented_mean_cov_nb(Wm, Wc, Sf, 8, x, P, DX, Qd)
         # measurement vector (eq. 2.37-2.41): rows 0-8, u v w if sampled, h if sampled
@@ -242,14 +293,26 @@ def man_kernel(t, dv, gyro, ctrl, rho, tas, alpha, beta, hbaro, x0, P0, Qd, Rd,
         for i in range(4):
             u4[i] = 0.5 * (ctrl[k - 1, i] + ctrl[k, i])
         rk = 0.5 * (rho[k - 1] + rho[k])
+        # sin/cos of φ, θ, ψ from those of the half angles
+        for c in range(3):
+            for s in range(ns):
+                sh, ch = TR[2 + 2 * c, s], TR[3 + 2 * c, s]
+                T[2 * c, s] = 2.0 * sh * ch
+                T[2 * c + 1, s] = (ch - sh) * (ch + sh)
         for s in range(ns):
-            vdm_step_nb(Sg[s], u4, rk, wind, cv, pv, J, Jinv, dt, Yv[s], work)
-            _h_core(Sf[s], Yv[s], Hz[s])
-        # optional rows in their own loops: inside one loop LLVM speculates the (cheap to it)
-        # trig of the DCM even when the rows are not used
+            T[6, s], T[7, s] = TR[0, s], TR[1, s]
+        vdm_step_soa_nb(XT, T, u4, rk, wind, cv, pv, J, Jinv, dt, YT, VW)
+        for s in range(ns):
+            for i in range(3):
+                Hz[s, i] = Sf[s, 3 + i] - YT[3 + i, s]
+            for i in range(3):
+                Hz[s, 3 + i] = wrap_angle_nb(Sf[s, 6 + i] - YT[6 + i, s])
+            for i in range(3):
+                Hz[s, 6 + i] = Sf[s, 9 + i]
         if air:
             for s in range(ns):
-                _h_air(Sf[s], wind, Hz[s], 9)
+                _h_air_dcm(quat_to_dcm_nb(FT[6, s], FT[7, s], FT[8, s], FT[9, s]), Sf[s], wind,
+                           Hz[s], 9)  # fmt: skip
         if alt:
             for s in range(ns):
                 Hz[s, m - 1] = Sf[s, 2]

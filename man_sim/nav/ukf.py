@@ -53,7 +53,7 @@ def merwe_weights(n: int, alpha: float = 1e-3, beta: float = 2.0, kappa: float =
     return np.ascontiguousarray(pts.Wm), np.ascontiguousarray(pts.Wc), float(lam)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def wrap_angle_nb(a):
     """``a`` wrapped to [−π, π): unchanged (exact) if already in range, else
     ``(a + π) mod 2π − π`` (:func:`man_sim.attitude.wrap_pi_nb`, which rounds in-range values
@@ -71,7 +71,7 @@ def wrap_angle(a):
     return np.where((a >= -_PI) & (a < _PI), a, (a + _PI) % _TWO_PI - _PI)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def cholesky_nb(A, L):
     """Lower Cholesky factor of symmetric ``A`` into ``L`` (A = L Lᵀ). ``False`` if ``A`` is not
     positive definite (a non-positive or non-finite pivot)."""
@@ -95,7 +95,7 @@ def cholesky_nb(A, L):
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def cholesky_upper_nb(U, n):
     """In place: the upper triangle of ``U[:n, :n]`` (a symmetric matrix) becomes its upper
     Cholesky factor (``UᵀU = A``, the convention of ``scipy.linalg.cholesky``); the strict
@@ -116,7 +116,7 @@ def cholesky_upper_nb(U, n):
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def sigma_points_nb(x, P, lam, U, out):
     """Merwe sigma points of (x, P) into ``out`` (2n+1, n); ``U`` (n, n) scratch (receives the
     upper factor of (n+λ)P in its upper triangle; only P's upper triangle is read).
@@ -141,7 +141,7 @@ def sigma_points_nb(x, P, lam, U, out):
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def unscented_mean_cov_nb(Wm, Wc, S, iang, xm, P, D, Qdiag):
     """Predict half of the unscented transform, in place: ``xm`` (n,) = Σ Wm S (the angle
     column ``iang`` unwrapped about S[0, iang]; ``iang < 0``: none), ``D`` (2n+1, n) = the
@@ -169,7 +169,7 @@ def unscented_mean_cov_nb(Wm, Wc, S, iang, xm, P, D, Qdiag):
         P[j, j] += Qdiag[j]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def sym_wcov_nb(Wc, D, m, out):
     """``out[:m, :m] = Σ_i Wc[i] (D[i] D[i]ᵀ)`` over the first m columns of D, summed in i order
     as filterpy's ``P += Wc[i] * outer(y, y)``. Each term is ``Wc[i] * (D[i,j] * D[i,k])``, so
@@ -185,7 +185,7 @@ def sym_wcov_nb(Wc, D, m, out):
                 out[j, k] += w * (dj * D[i, k])
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def ukf_update_nb(x, P, DX, Sz, m, z, Rdiag, Wm, Wc, work, innov):
     """Measurement update in place (filterpy's ``update``) with the first ``m`` columns of the
     measurement arrays (allocated once at the largest size and reused).
@@ -196,17 +196,11 @@ def ukf_update_nb(x, P, DX, Sz, m, z, Rdiag, Wm, Wc, work, innov):
     ``innov`` (≥m,) receives z − ẑ. ``False`` if S is not positive definite.
 
     Gains and cross covariances are held transposed, (m, n), so that the inner loops run over
-    the n states contiguously; every element is still summed in filterpy's order.
+    the n states contiguously; every element is still summed in filterpy's order. Each
+    intermediate has its own array (no aliasing), so the inner loops vectorise.
     """
     ns, n = DX.shape
-    # work rows: [0, ns) DZ | S (m) | U (m) | Pxzᵀ (m) | Kᵀ (m) | S Kᵀ (m) | ẑ, acc (2)
-    o_s = ns
-    o_u = o_s + m
-    o_p = o_u + m
-    o_k = o_p + m
-    o_t = o_k + m
-    zh = work[o_t + m]
-    acc = work[o_t + m + 1]
+    DZ, S, Uf, PT, KT, TT, zh, acc = work
     for j in range(m):
         zh[j] = 0.0
     for i in range(ns):
@@ -215,58 +209,57 @@ def ukf_update_nb(x, P, DX, Sz, m, z, Rdiag, Wm, Wc, work, innov):
             zh[j] += w * Sz[i, j]
     for i in range(ns):
         for j in range(m):
-            work[i, j] = Sz[i, j] - zh[j]
+            DZ[i, j] = Sz[i, j] - zh[j]
     # S = Σ Wc (dz dzᵀ) + R (exactly symmetric)
     for j in range(m):
         for k in range(m):
-            work[o_s + j, k] = 0.0
+            S[j, k] = 0.0
     for i in range(ns):
         w = Wc[i]
         for j in range(m):
-            dj = work[i, j]
+            dj = DZ[i, j]
             for k in range(m):
-                work[o_s + j, k] += w * (dj * work[i, k])
+                S[j, k] += w * (dj * DZ[i, k])
     for j in range(m):
-        work[o_s + j, j] += Rdiag[j]
+        S[j, j] += Rdiag[j]
     # Pxzᵀ = Σ Wc (dz dxᵀ)  (filterpy's cross_variance, Wc * (dx_a dz_j))
     for j in range(m):
         for a in range(n):
-            work[o_p + j, a] = 0.0
+            PT[j, a] = 0.0
     for i in range(ns):
         w = Wc[i]
         for j in range(m):
-            dz = work[i, j]
+            dz = DZ[i, j]
             for a in range(n):
-                work[o_p + j, a] += w * (DX[i, a] * dz)
+                PT[j, a] += w * (DX[i, a] * dz)
     # U: upper Cholesky factor of S
     for j in range(m):
         for k in range(j, m):
-            work[o_u + j, k] = work[o_s + j, k]
-    Uf = work[o_u : o_u + m]
+            Uf[j, k] = S[j, k]
     if not cholesky_upper_nb(Uf, m):
         return False
     # K = Pxz S⁻¹, i.e. K (UᵀU) = Pxz, for all n rows of K at once (columns of Kᵀ):
     # W U = Pxz (forward over j), K Uᵀ = W (backward over j)
     for j in range(m):
         for a in range(n):
-            acc[a] = work[o_p + j, a]
+            acc[a] = PT[j, a]
         for i in range(j):
             u = Uf[i, j]
             for a in range(n):
-                acc[a] -= work[o_k + i, a] * u
+                acc[a] -= KT[i, a] * u
         d = Uf[j, j]
         for a in range(n):
-            work[o_k + j, a] = acc[a] / d
+            KT[j, a] = acc[a] / d
     for j in range(m - 1, -1, -1):
         for a in range(n):
-            acc[a] = work[o_k + j, a]
+            acc[a] = KT[j, a]
         for i in range(j + 1, m):
             u = Uf[j, i]
             for a in range(n):
-                acc[a] -= work[o_k + i, a] * u
+                acc[a] -= KT[i, a] * u
         d = Uf[j, j]
         for a in range(n):
-            work[o_k + j, a] = acc[a] / d
+            KT[j, a] = acc[a] / d
     # x += K (z − ẑ)
     for j in range(m):
         innov[j] = z[j] - zh[j]
@@ -275,7 +268,7 @@ def ukf_update_nb(x, P, DX, Sz, m, z, Rdiag, Wm, Wc, work, innov):
     for j in range(m):
         y = innov[j]
         for a in range(n):
-            acc[a] += work[o_k + j, a] * y
+            acc[a] += KT[j, a] * y
     for a in range(n):
         x[a] += acc[a]
     # T = S Kᵀ (m, n)
@@ -283,19 +276,19 @@ def ukf_update_nb(x, P, DX, Sz, m, z, Rdiag, Wm, Wc, work, innov):
         for a in range(n):
             acc[a] = 0.0
         for i in range(m):
-            sji = work[o_s + j, i]
+            sji = S[j, i]
             for a in range(n):
-                acc[a] += sji * work[o_k + i, a]
+                acc[a] += sji * KT[i, a]
         for a in range(n):
-            work[o_t + j, a] = acc[a]
+            TT[j, a] = acc[a]
     # P -= K T (filterpy's P - dot(K, dot(S, K.T))); upper triangle kept, mirrored
     for a in range(n):
         for b in range(n):
             acc[b] = 0.0
         for j in range(m):
-            kj = work[o_k + j, a]
+            kj = KT[j, a]
             for b in range(n):
-                acc[b] += kj * work[o_t + j, b]
+                acc[b] += kj * TT[j, b]
         for b in range(a, n):
             P[a, b] -= acc[b]
     for a in range(n):
@@ -304,7 +297,12 @@ def ukf_update_nb(x, P, DX, Sz, m, z, Rdiag, Wm, Wc, work, innov):
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def update_work(n, m_max):
-    """Scratch for :func:`ukf_update_nb`: (2n+1 + 5 m_max + 2, max(n, m_max)) doubles."""
-    return np.empty((2 * n + 1 + 5 * m_max + 2, max(n, m_max)))
+    """Scratch for :func:`ukf_update_nb`: a tuple of separate arrays (DZ (2n+1, m), S, U
+    (m, m), Pxzᵀ, Kᵀ, S Kᵀ (m, n), ẑ (m,), acc (max(n, m),)) at the largest m."""
+    ns = 2 * n + 1
+    k = max(n, m_max)
+    return (np.empty((ns, m_max)), np.empty((m_max, m_max)), np.empty((m_max, m_max)),
+            np.empty((m_max, n)), np.empty((m_max, n)), np.empty((m_max, n)), np.empty(m_max),
+            np.empty(k))  # fmt: skip

@@ -45,10 +45,11 @@ from numba import njit
 
 from man_sim.airframe import Airframe
 from man_sim.attitude import wrap_pi_nb
-from man_sim.earth import OMEGA_IE, geo_nb, gravity_ned_sc_nb
+from man_sim.earth import OMEGA_IE, gravity_ned_sc_nb, radii_sin_nb
+from man_sim.trig import D_MAX, sincos_near_nb, sincos_small_nb
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def aero_hat_nb(cv, pv, qbar, alpha, beta, phat, qhat, rhat, de, da, dr):
     """Aerodynamic force (X, Y, Z) N and moment (L, M, N) N·m from q̄ (Pa) and the
     *nondimensional* rates p̂ = b p/(2V), q̂ = c q/(2V), r̂ = b r/(2V) (see :func:`aero_nb`)."""
@@ -57,7 +58,7 @@ def aero_hat_nb(cv, pv, qbar, alpha, beta, phat, qhat, rhat, de, da, dr):
     )
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def aero_hat_cs_nb(cv, pv, qbar, alpha, beta, ca, sa, phat, qhat, rhat, de, da, dr):
     """:func:`aero_hat_nb` with cos α, sin α given (the VDM has them from u, w without trig)."""
     S, b, c = pv[1], pv[2], pv[3]
@@ -78,7 +79,7 @@ def aero_hat_cs_nb(cv, pv, qbar, alpha, beta, ca, sa, phat, qhat, rhat, de, da, 
     )
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def aero_nb(cv, pv, V, alpha, beta, p, q, r, de, da, dr, rho):
     """Aerodynamic force (X, Y, Z) N and moment (L, M, N) N·m in body axes about the CG.
 
@@ -98,14 +99,14 @@ def aero_nb(cv, pv, V, alpha, beta, p, q, r, de, da, dr, rho):
     )
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def thrust_nb(pv, V, throttle, rho):
     """Thrust (N) along body x through the CG: ½ρ S_prop C_prop((k_motor δt)² − V²)."""
     km = pv[6] * throttle
     return 0.5 * rho * pv[4] * pv[5] * (km * km - V * V)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def forces_moments_batch(cv, pv, V, alpha, beta, p, q, r, de, da, dr, thr, rho):
     """Arrays of length N → (N, 7): aero X, Y, Z, L, M, N and thrust T (SI, body, CG)."""
     n = V.shape[0]
@@ -129,38 +130,64 @@ def forces_moments(af: Airframe, V, alpha, beta, p, q, r, de, da, dr, throttle, 
     return forces_moments_batch(af.coeff_vector(), af.params_vector(), *a)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def vdm_deriv_nb(x, ctrl, rho, wind, cv, pv, J, Jinv, d):
     """Time derivative of the 12-state ``x`` under the VDM into ``d`` (12,) (see module doc).
 
     ``ctrl`` = [δe, δa, δr, δt]; ``wind`` NED (m/s); ``J``, ``Jinv`` (3, 3).
     """
-    lat, h = x[0], x[2]
-    vn, ve, vd = x[3], x[4], x[5]
-    wx, wy, wz = x[9], x[10], x[11]
-    # C_b^n as euler_to_dcm_nb (same expressions), keeping sin/cos of φ, θ for the kinematics
-    sr, cr = math.sin(x[6]), math.cos(x[6])
-    sp, cp = math.sin(x[7]), math.cos(x[7])
-    sy, cy = math.sin(x[8]), math.cos(x[8])
+    vdm_deriv_sc_nb(x, math.sin(x[6]), math.cos(x[6]), math.sin(x[7]), math.cos(x[7]),
+                    math.sin(x[8]), math.cos(x[8]), math.sin(x[0]), math.cos(x[0]),
+                    ctrl, rho, wind, cv, pv, J, Jinv, d)  # fmt: skip
+
+
+@njit(cache=True, error_model="numpy")
+def vdm_deriv_sc_nb(x, sr, cr, sp, cp, sy, cy, sl, cl, ctrl, rho, wind, cv, pv, J, Jinv, d):
+    """:func:`vdm_deriv_nb` with sin/cos of φ, θ, ψ and of the latitude given."""
+    u, v, w = air_velocity_nb(x[3], x[4], x[5], sr, cr, sp, cp, sy, cy, wind[0], wind[1], wind[2])
+    V = math.sqrt(u * u + v * v + w * w)
+    alpha, beta, ca, sa = air_angles_nb(u, v, w, V)
+    r = deriv_given_air_nb(x[2], x[3], x[4], x[5], x[9], x[10], x[11], sr, cr, sp, cp, sy, cy,
+                           sl, cl, V, alpha, beta, ca, sa, ctrl[0], ctrl[1], ctrl[2], ctrl[3],
+                           rho, cv, pv, J, Jinv)  # fmt: skip
+    for i in range(12):
+        d[i] = r[i]
+
+
+@njit(cache=True, error_model="numpy")
+def air_velocity_nb(vn, ve, vd, sr, cr, sp, cp, sy, cy, wn, we, wd):
+    """Air-relative body velocity [u v w] = C_n^b (vⁿ − wⁿ) (m/s), C_b^n as euler_to_dcm_nb."""
     c00, c01, c02 = cp * cy, -cr * sy + sr * sp * cy, sr * sy + cr * sp * cy
     c10, c11, c12 = cp * sy, cr * cy + sr * sp * sy, -sr * cy + cr * sp * sy
     c20, c21, c22 = -sp, sr * cp, cr * cp
-    # air-relative velocity in body axes: C_n^b (v - w)
-    an, ae, ad = vn - wind[0], ve - wind[1], vd - wind[2]
-    u = c00 * an + c10 * ae + c20 * ad
-    v = c01 * an + c11 * ae + c21 * ad
-    w = c02 * an + c12 * ae + c22 * ad
-    V = math.sqrt(u * u + v * v + w * w)
+    an, ae, ad = vn - wn, ve - we, vd - wd
+    return (c00 * an + c10 * ae + c20 * ad, c01 * an + c11 * ae + c21 * ad,
+            c02 * an + c12 * ae + c22 * ad)  # fmt: skip
+
+
+@njit(cache=True, error_model="numpy")
+def air_angles_nb(u, v, w, V):
+    """(α, β, cos α, sin α) from the air-relative body velocity and V = |[u v w]|:
+    α = atan2(w, u), β = asin(v/V) (0 at V = 0); cos/sin α as u/√(u²+w²), w/√(u²+w²) (by trig
+    only in atan2's signed-zero cases)."""
     alpha = math.atan2(w, u)
     beta = math.asin(v / V) if V > 1e-9 else 0.0
-    # cos α, sin α of α = atan2(w, u) without trig (atan2's signed-zero cases by trig)
     ruw = math.sqrt(u * u + w * w)
     if ruw > 0.0:
-        ca, sa = u / ruw, w / ruw
-    else:
-        ca, sa = math.cos(alpha), math.sin(alpha)
-    # Earth and transport rates (thesis eq. 2.31-2.32); sin/cos L and radii once
-    sl, cl, rn, re = geo_nb(lat)
+        return alpha, beta, u / ruw, w / ruw
+    return alpha, beta, math.cos(alpha), math.sin(alpha)
+
+
+@njit(cache=True, error_model="numpy")
+def deriv_given_air_nb(h, vn, ve, vd, wx, wy, wz, sr, cr, sp, cp, sy, cy, sl, cl,
+                       V, alpha, beta, ca, sa, de, da, dr, thr, rho, cv, pv, J, Jinv):  # fmt: skip
+    """ẋ (12-tuple) of the VDM (module docstring) once the air data V, α, β are known: the
+    branch-free, libm-free rest of :func:`vdm_deriv_nb` (vectorises over sigma points)."""
+    c00, c01, c02 = cp * cy, -cr * sy + sr * sp * cy, sr * sy + cr * sp * cy
+    c10, c11, c12 = cp * sy, cr * cy + sr * sp * sy, -sr * cy + cr * sp * sy
+    c20, c21, c22 = -sp, sr * cp, cr * cp
+    # Earth and transport rates (thesis eq. 2.31-2.32); radii once
+    rn, re = radii_sin_nb(sl)
     reh, rnh = re + h, rn + h
     wie_n, wie_d = OMEGA_IE * cl, -OMEGA_IE * sl
     wen_n = ve / reh
@@ -180,30 +207,19 @@ def vdm_deriv_nb(x, ctrl, rho, wind, cv, pv, J, Jinv, d):
         c2v = 0.0
         b2v = 0.0
     X, Y, Z, L, M, N = aero_hat_cs_nb(
-        cv, pv, 0.5 * rho * V * V, alpha, beta, ca, sa, b2v * pa, c2v * qa, b2v * ra,
-        ctrl[0], ctrl[1], ctrl[2],
-    )  # fmt: skip
-    X += thrust_nb(pv, V, ctrl[3], rho)
+        cv, pv, 0.5 * rho * V * V, alpha, beta, ca, sa, b2v * pa, c2v * qa, b2v * ra, de, da, dr
+    )
+    X += thrust_nb(pv, V, thr, rho)
     m = pv[0]
     fx, fy, fz = X / m, Y / m, Z / m
     gn, ge, gd = gravity_ned_sc_nb(sl, cl, re, h)
     ox, oy, oz = wen_n + 2.0 * wie_n, wen_e, wen_d + 2.0 * wie_d
-    d[3] = c00 * fx + c01 * fy + c02 * fz + gn - (oy * vd - oz * ve)
-    d[4] = c10 * fx + c11 * fy + c12 * fz + ge - (oz * vn - ox * vd)
-    d[5] = c20 * fx + c21 * fy + c22 * fz + gd - (ox * ve - oy * vn)
-    # position (eq. 2.27)
-    d[0] = lat_dot
-    d[1] = ve / (reh * cl)
-    d[2] = -vd
     # Euler kinematics (eq. 2.29) with ω_nb = ω_ib - C_n^b (ω_ie + ω_en); tan θ = sin θ / cos θ
     tn, te, td = wie_n + wen_n, wen_e, wie_d + wen_d
     bp = wx - (c00 * tn + c10 * te + c20 * td)
     bq = wy - (c01 * tn + c11 * te + c21 * td)
     br = wz - (c02 * tn + c12 * te + c22 * td)
     e = sr * bq + cr * br
-    d[6] = bp + e * (sp / cp)
-    d[7] = cr * bq - sr * br
-    d[8] = e / cp
     # J ω̇ = M - ω × Jω
     h0 = J[0, 0] * wx + J[0, 1] * wy + J[0, 2] * wz
     h1 = J[1, 0] * wx + J[1, 1] * wy + J[1, 2] * wz
@@ -211,35 +227,135 @@ def vdm_deriv_nb(x, ctrl, rho, wind, cv, pv, J, Jinv, d):
     m0 = L - (wy * h2 - wz * h1)
     m1 = M - (wz * h0 - wx * h2)
     m2 = N - (wx * h1 - wy * h0)
-    d[9] = Jinv[0, 0] * m0 + Jinv[0, 1] * m1 + Jinv[0, 2] * m2
-    d[10] = Jinv[1, 0] * m0 + Jinv[1, 1] * m1 + Jinv[1, 2] * m2
-    d[11] = Jinv[2, 0] * m0 + Jinv[2, 1] * m1 + Jinv[2, 2] * m2
+    return (
+        lat_dot,  # position (eq. 2.27)
+        ve / (reh * cl),
+        -vd,
+        c00 * fx + c01 * fy + c02 * fz + gn - (oy * vd - oz * ve),  # eq. 2.28
+        c10 * fx + c11 * fy + c12 * fz + ge - (oz * vn - ox * vd),
+        c20 * fx + c21 * fy + c22 * fz + gd - (ox * ve - oy * vn),
+        bp + e * (sp / cp),  # eq. 2.29
+        cr * bq - sr * br,
+        e / cp,
+        Jinv[0, 0] * m0 + Jinv[0, 1] * m1 + Jinv[0, 2] * m2,
+        Jinv[1, 0] * m0 + Jinv[1, 1] * m1 + Jinv[1, 2] * m2,
+        Jinv[2, 0] * m0 + Jinv[2, 1] * m1 + Jinv[2, 2] * m2,
+    )
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def vdm_step_nb(x, ctrl, rho, wind, cv, pv, J, Jinv, dt, out, work):
     """One VDM prediction of the 12-state ``x`` over ``dt`` into ``out`` (explicit midpoint).
 
     ``work`` is scratch of shape (2, 12). Yaw is wrapped to [-π, π).
     """
+    vdm_step_sc_nb(x, math.sin(x[6]), math.cos(x[6]), math.sin(x[7]), math.cos(x[7]),
+                   math.sin(x[8]), math.cos(x[8]), math.sin(x[0]), math.cos(x[0]),
+                   ctrl, rho, wind, cv, pv, J, Jinv, dt, out, work)  # fmt: skip
+
+
+@njit(cache=True, error_model="numpy")
+def vdm_step_sc_nb(x, sr, cr, sp, cp, sy, cy, sl, cl, ctrl, rho, wind, cv, pv, J, Jinv, dt,
+                   out, work):  # fmt: skip
+    """:func:`vdm_step_nb` with sin/cos of φ, θ, ψ and the latitude of ``x`` given (the MAN
+    kernel shares them with the INS). The midpoint's sin/cos follow from these by the
+    angle-addition series (:func:`man_sim.trig.sincos_near_nb`, exact to rounding)."""
     d = work[0]
     xm = work[1]
-    vdm_deriv_nb(x, ctrl, rho, wind, cv, pv, J, Jinv, d)
+    vdm_deriv_sc_nb(x, sr, cr, sp, cp, sy, cy, sl, cl, ctrl, rho, wind, cv, pv, J, Jinv, d)
     for i in range(12):
         xm[i] = x[i] + 0.5 * dt * d[i]
-    vdm_deriv_nb(xm, ctrl, rho, wind, cv, pv, J, Jinv, d)
+    sr, cr = sincos_near_nb(xm[6], sr, cr, xm[6] - x[6])
+    sp, cp = sincos_near_nb(xm[7], sp, cp, xm[7] - x[7])
+    sy, cy = sincos_near_nb(xm[8], sy, cy, xm[8] - x[8])
+    sl, cl = sincos_near_nb(xm[0], sl, cl, xm[0] - x[0])
+    vdm_deriv_sc_nb(xm, sr, cr, sp, cp, sy, cy, sl, cl, ctrl, rho, wind, cv, pv, J, Jinv, d)
     for i in range(12):
         out[i] = x[i] + dt * d[i]
     out[8] = wrap_pi_nb(out[8])
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def vdm_step_batch_into(X, ctrl, rho, wind, cv, pv, J, Jinv, dt, out):
     """:func:`vdm_step_nb` for every row of ``X`` (n, 12) into ``out`` (n, 12) (sigma points)."""
     work = np.empty((2, 12))
     for k in range(X.shape[0]):
         vdm_step_nb(X[k], ctrl, rho, wind, cv, pv, J, Jinv, dt, out[k], work)
     return out
+
+
+@njit(cache=True, error_model="numpy")
+def vdm_deriv_soa_nb(X, T, ctrl, rho, wind, cv, pv, J, Jinv, A, D):
+    """:func:`vdm_deriv_sc_nb` for many states at once, laid out *state-major* so that the
+    libm-free parts vectorise over the states (AVX): ``X`` (12, ns) states, ``T`` (8, ns)
+    [sin φ, cos φ, sin θ, cos θ, sin ψ, cos ψ, sin L, cos L], ``A`` (8, ns) scratch, ``D``
+    (12, ns) receives ẋ. Three passes: air velocity (vector), α/β (atan2/asin, scalar), the
+    rest (vector). Same expressions as the scalar kernel, so the same numbers."""
+    ns = X.shape[1]
+    wn, we, wd = wind[0], wind[1], wind[2]
+    for s in range(ns):
+        u, v, w = air_velocity_nb(X[3, s], X[4, s], X[5, s], T[0, s], T[1, s], T[2, s],
+                                  T[3, s], T[4, s], T[5, s], wn, we, wd)  # fmt: skip
+        A[0, s] = u
+        A[1, s] = v
+        A[2, s] = w
+        A[3, s] = math.sqrt(u * u + v * v + w * w)
+    for s in range(ns):
+        A[4, s], A[5, s], A[6, s], A[7, s] = air_angles_nb(A[0, s], A[1, s], A[2, s], A[3, s])
+    de, da, dr, thr = ctrl[0], ctrl[1], ctrl[2], ctrl[3]
+    for s in range(ns):
+        r = deriv_given_air_nb(X[2, s], X[3, s], X[4, s], X[5, s], X[9, s], X[10, s], X[11, s],
+                               T[0, s], T[1, s], T[2, s], T[3, s], T[4, s], T[5, s], T[6, s],
+                               T[7, s], A[3, s], A[4, s], A[5, s], A[6, s], A[7, s],
+                               de, da, dr, thr, rho, cv, pv, J, Jinv)  # fmt: skip
+        D[0, s], D[1, s], D[2, s], D[3, s] = r[0], r[1], r[2], r[3]
+        D[4, s], D[5, s], D[6, s], D[7, s] = r[4], r[5], r[6], r[7]
+        D[8, s], D[9, s], D[10, s], D[11, s] = r[8], r[9], r[10], r[11]
+
+
+#: rows of T (pairs sin, cos) and the state each is of
+_T_STATE = (6, 7, 8, 0)
+
+
+@njit(cache=True, error_model="numpy")
+def vdm_step_soa_nb(X, T, ctrl, rho, wind, cv, pv, J, Jinv, dt, OUT, W):
+    """:func:`vdm_step_sc_nb` (explicit midpoint) for many states, state-major: ``X`` (12, ns),
+    ``T`` (8, ns) their sin/cos (see :func:`vdm_deriv_soa_nb`), ``OUT`` (12, ns) the predicted
+    states (yaw wrapped), ``W`` scratch (40, ns) from :func:`vdm_soa_work`. The midpoint sin/cos
+    come from ``T`` by the angle-addition series (libm only where |Δ| > D_MAX)."""
+    ns = X.shape[1]
+    D = W[0:12]
+    XM = W[12:24]
+    TM = W[24:32]
+    A = W[32:40]
+    vdm_deriv_soa_nb(X, T, ctrl, rho, wind, cv, pv, J, Jinv, A, D)
+    h = 0.5 * dt
+    for i in range(12):
+        for s in range(ns):
+            XM[i, s] = X[i, s] + h * D[i, s]
+    for c in range(4):
+        j = _T_STATE[c]
+        for s in range(ns):
+            sd, cd = sincos_small_nb(XM[j, s] - X[j, s])
+            s0, c0 = T[2 * c, s], T[2 * c + 1, s]
+            TM[2 * c, s] = s0 * cd + c0 * sd
+            TM[2 * c + 1, s] = c0 * cd - s0 * sd
+        for s in range(ns):
+            if not abs(XM[j, s] - X[j, s]) <= D_MAX:
+                TM[2 * c, s] = math.sin(XM[j, s])
+                TM[2 * c + 1, s] = math.cos(XM[j, s])
+    vdm_deriv_soa_nb(XM, TM, ctrl, rho, wind, cv, pv, J, Jinv, A, D)
+    for i in range(12):
+        for s in range(ns):
+            OUT[i, s] = X[i, s] + dt * D[i, s]
+    for s in range(ns):
+        OUT[8, s] = wrap_pi_nb(OUT[8, s])
+
+
+@njit(cache=True, error_model="numpy")
+def vdm_soa_work(ns):
+    """Scratch for :func:`vdm_step_soa_nb`: (40, ns) doubles."""
+    return np.empty((40, ns))
 
 
 class VDM:

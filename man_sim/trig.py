@@ -1,0 +1,73 @@
+"""sin/cos of angles close to one whose sin/cos is already known, exact to rounding.
+
+The MAN filter (:mod:`man_sim.nav.man`) runs the INS and the VDM at 25 sigma points per
+step; each needs sin/cos of the latitude and of the Euler angles, at the sigma point and
+again at a midpoint or end point a fraction of a step away. Those angles are a known angle
+a0 plus a small offset d, and the angle-addition formula::
+
+    sin(a0 + d) = sin a0 cos d + cos a0 sin d,    cos(a0 + d) = cos a0 cos d − sin a0 sin d
+
+with sin d, cos d from their Taylor series gives the same values as libm to a few ulp for
+|d| ≤ :data:`D_MAX` at the cost of a dozen multiplications instead of a libm call (which
+measured ~20 % of a MAN step). Truncation at |d| = 0.2: sin series through d¹¹ leaves
+d¹³/13! ≈ 1.3e-19 (relative 6e-19), cos through d¹⁰ leaves d¹²/12! ≈ 8.5e-18, both below
+half an ulp of the result. Beyond D_MAX the functions fall back to libm.
+"""
+
+from __future__ import annotations
+
+import math
+
+from numba import njit
+
+#: Largest |d| (rad) for which the series are used (exact to rounding up to here).
+D_MAX: float = 0.2
+
+
+@njit(cache=True, error_model="numpy")
+def sincos_small_nb(d):
+    """(sin d, cos d) by Taylor series (Horner in d²); exact to rounding for |d| ≤ D_MAX."""
+    x = d * d
+    s = d * (1.0 - x * (1.0 / 6.0) * (1.0 - x * (1.0 / 20.0) * (1.0 - x * (1.0 / 42.0) * (
+        1.0 - x * (1.0 / 72.0) * (1.0 - x * (1.0 / 110.0))))))  # fmt: skip
+    c = 1.0 - x * 0.5 * (1.0 - x * (1.0 / 12.0) * (1.0 - x * (1.0 / 30.0) * (
+        1.0 - x * (1.0 / 56.0) * (1.0 - x * (1.0 / 90.0)))))  # fmt: skip
+    return s, c
+
+
+@njit(cache=True, error_model="numpy")
+def sincos_nb(d):
+    """(sin d, cos d): the series for |d| ≤ D_MAX, libm otherwise."""
+    if -D_MAX <= d <= D_MAX:
+        return sincos_small_nb(d)
+    return math.sin(d), math.cos(d)
+
+
+@njit(cache=True, error_model="numpy")
+def sincos_near_nb(a, s0, c0, d):
+    """(sin a, cos a) for ``a = a0 + d`` from ``s0 = sin a0``, ``c0 = cos a0``: the angle-
+    addition formula with :func:`sincos_small_nb` (|d| ≤ D_MAX), else libm at ``a``.
+
+    ``d`` should be the floating-point difference ``a − a0`` (exact when a and a0 are close).
+    """
+    if -D_MAX <= d <= D_MAX:
+        return sincos_near_series_nb(a, s0, c0, d)
+    return math.sin(a), math.cos(a)
+
+
+@njit(cache=True, error_model="numpy")
+def sincos_near_series_nb(a, s0, c0, d):
+    """:func:`sincos_near_nb` without the libm fallback: valid (exact to rounding) only for
+    |d| ≤ D_MAX, which the caller guarantees; branch-free, so it vectorises."""
+    sd, cd = sincos_small_nb(d)
+    return s0 * cd + c0 * sd, c0 * cd - s0 * sd
+
+
+@njit(cache=True, error_model="numpy")
+def sincos_pm_nb(s0, c0, d):
+    """(sin(a0+d), cos(a0+d), sin(a0−d), cos(a0−d)) from sin a0, cos a0 and one (sin d, cos d)
+    (:func:`sincos_nb`): the two sigma points x ± u of one Cholesky row share it."""
+    sd, cd = sincos_nb(d)
+    a, b = s0 * cd, c0 * sd
+    c, e = c0 * cd, s0 * sd
+    return a + b, c - e, a - b, c + e
