@@ -1,8 +1,9 @@
 """Sweep throughput: a stated fraction of ``studies/thesis.yaml`` on 1 and 2 workers.
 
 Run: ``python benchmarks/sweep.py [--seeds K]`` (default K = 1 of the grid's 10 seeds, i.e.
-10 % of the runs). The truths are flown first (and cached), so both timings measure the same
-filter work; the flights' cost is reported separately. Prints runs per second, the 1 → 2
+10 % of the runs). The full grid's truths are flown first, cold (into a fresh truth cache), so
+the flight phase is measured as a new machine would pay it and both timings measure the same
+filter work. Prints runs per second, the 1 → 2
 worker speed-up and the projected wall time of the full thesis grid on 2 workers, beside the
 issue's targets (full grid ≤ 5 min, speed-up ≥ 1.8×).
 """
@@ -11,6 +12,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import tempfile
 import time
 from pathlib import Path
@@ -36,13 +38,15 @@ def main() -> None:
     n_full, n_part = len(full.keys()), len(st.keys())
     print(f"thesis grid: {n_full} runs; benchmark fraction: {n_part} runs ({n_part / n_full:.0%}),"
           f" seeds {raw['seeds']}")  # fmt: skip
-    # fly (or load) the truths once, timed on its own
-    t0 = time.perf_counter()
-    fly_study = dict(raw, grid=dict(raw["grid"], architecture=["ins"], imu_grade=["tactical"]))
+    # fly the truths of the *full* grid cold (a fresh truth cache), as a first sweep on a new
+    # machine would: the flight phase of the runner, timed by its manifest
+    os.environ["MAN_SIM_CACHE"] = str(tmp / "truth_cache")
+    fly_study = dict(raw, seeds=full.seed_list(),
+                     grid=dict(raw["grid"], architecture=["ins"], imu_grade=["tactical"]))  # fmt: skip
     (tmp / "fly.yaml").write_text(yaml.safe_dump(fly_study))
     fs, fp = load_study(tmp / "fly.yaml")
     sweep(fs, fp, tmp / "fly", jobs=max(a.jobs), verbose=0)
-    fly_s = time.perf_counter() - t0
+    fly_s = json.loads((tmp / "fly" / "manifest.json").read_text())["wall_flights_s"]
     # warm the workers (process start, imports, numba cache loads: ~3 s each, a fixed cost that
     # a 630-run sweep pays once) so that the timing is the steady state of a long sweep
     warm = dict(raw, seeds=[0], grid=dict(raw["grid"], architecture=["baseline"],
@@ -66,11 +70,9 @@ def main() -> None:
         print(
             f"speed-up {j1} -> {jmax} workers, runs phase: {rate[jmax] / rate[j1]:.2f}x   (target >= 1.8x)"
         )
-    flights_full = fly_s * len(full.seed_list()) / max(1, len(raw["seeds"]))
-    proj = n_full / rate[jmax] + flights_full + outputs_s
-    print(
-        f"flights for this fraction: {fly_s:.1f} s (includes cache hits; full grid ~{flights_full:.0f} s)"
-    )
+    proj = n_full / rate[jmax] + fly_s + outputs_s
+    print(f"flights of the full grid ({len(full.seed_list())} truths, flown cold on {max(a.jobs)} "
+          f"workers): {fly_s:.1f} s")  # fmt: skip
     print(
         f"projected full thesis grid on {jmax} workers: {proj:.0f} s = {proj / 60:.1f} min   (target <= 5 min)"
     )

@@ -25,6 +25,8 @@ import math
 import numpy as np
 from numba import njit
 
+from man_sim.trig import atan2_near_nb
+
 TWO_PI = 2.0 * math.pi
 
 
@@ -95,6 +97,25 @@ def quat_to_euler_nb(w, x, y, z):
     roll = math.atan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y))
     yaw = math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
     return roll, math.asin(s), yaw
+
+
+@njit(cache=True, error_model="numpy")
+def quat_to_euler_near_nb(w, x, y, z, roll0, sr0, cr0, pitch0, sp0, cp0, yaw0, sy0, cy0):
+    """:func:`quat_to_euler_nb` for an attitude close to known Euler angles (with their sin/cos),
+    e.g. one INS step on: each angle is the known one plus a small rotation by
+    :func:`man_sim.trig.atan2_near_nb` (series, ~1e-16 rad of libm's; libm where the change is
+    not small). Pitch is atan2(sin θ, √(C21² + C22²)), equal to asin(sin θ) for a unit q."""
+    c21 = 2.0 * (w * x + y * z)
+    c22 = 1.0 - 2.0 * (x * x + y * y)
+    s = 2.0 * (w * y - z * x)
+    if s > 1.0:
+        s = 1.0
+    elif s < -1.0:
+        s = -1.0
+    roll = atan2_near_nb(c21, c22, roll0, sr0, cr0)
+    pitch = atan2_near_nb(s, math.sqrt(c21 * c21 + c22 * c22), pitch0, sp0, cp0)
+    yaw = atan2_near_nb(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z), yaw0, sy0, cy0)
+    return roll, pitch, yaw
 
 
 @njit(cache=True, error_model="numpy")

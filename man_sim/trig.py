@@ -71,3 +71,32 @@ def sincos_pm_nb(s0, c0, d):
     a, b = s0 * cd, c0 * sd
     c, e = c0 * cd, s0 * sd
     return a + b, c - e, a - b, c + e
+
+
+#: Largest |t| for which :func:`atan_small_nb` is used (exact to rounding up to here).
+T_MAX: float = 0.1
+
+
+@njit(cache=True, error_model="numpy")
+def atan_small_nb(t):
+    """atan t by its Taylor series through t¹⁵ (Horner in t²); for |t| ≤ T_MAX the next term is
+    t¹⁷/17 ≤ 6e-18 of the result, i.e. exact to rounding."""
+    x = t * t
+    return t * (1.0 - x * (1.0 / 3.0 - x * (1.0 / 5.0 - x * (1.0 / 7.0 - x * (1.0 / 9.0 - x * (
+        1.0 / 11.0 - x * (1.0 / 13.0 - x * (1.0 / 15.0))))))))  # fmt: skip
+
+
+@njit(cache=True, error_model="numpy")
+def atan2_near_nb(y, x, a0, s0, c0):
+    """atan2(y, x) for a result known to be close to ``a0`` (``s0, c0`` = sin, cos a0): a0 plus
+    the small angle between the directions (c0, s0) and (x, y), atan((y c0 − x s0)/(x c0 + y s0))
+    by :func:`atan_small_nb` when that ratio is ≤ T_MAX, libm ``atan2`` otherwise. The result is
+    wrapped to [−π, π) only if a0 + δ leaves it (atan2's range up to the end point π)."""
+    den = x * c0 + y * s0
+    num = y * c0 - x * s0
+    if den > 0.0 and -T_MAX * den <= num <= T_MAX * den:
+        a = a0 + atan_small_nb(num / den)
+        if a < -math.pi or a >= math.pi:
+            return math.atan2(y, x)
+        return a
+    return math.atan2(y, x)

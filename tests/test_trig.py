@@ -61,7 +61,9 @@ def test_sigma_trig_equals_libm_at_sigma_points():
         assert np.abs(TR - ref).max() < 8 * EPS
 
 
-def test_state_major_vdm_is_bit_identical_to_per_point():
+def test_state_major_vdm_equals_per_point_to_rounding():
+    """vdm_step_soa_nb (the MAN kernel's VDM) against vdm_step_nb point by point: the same
+    expressions except the midpoint's α, β (atan2_near_nb, ~1e-16 rad of libm's)."""
     vdm = VDM(load_airframe(default_xml()))
     x, U, S = _sigma(0.5)
     u = np.array([-0.05, 0.01, 0.002, 0.6])
@@ -77,4 +79,33 @@ def test_state_major_vdm_is_bit_identical_to_per_point():
     out = np.empty((12, 25))
     vdm_step_soa_nb(XT, T, u, 1.19, wind, vdm.cv, vdm.pv, vdm.J, vdm.Jinv, 0.01, out,
                     vdm_soa_work(25))  # fmt: skip
-    assert np.array_equal(out.T, ref)
+    rel = np.abs(out.T - ref) / np.maximum(np.abs(ref), 1.0)
+    print(f"max relative difference {rel.max():.2e}")
+    assert rel.max() < 4 * EPS
+
+
+def test_euler_near_and_atan2_near_match_libm():
+    from man_sim.attitude import euler_to_quat_nb, quat_to_euler_nb, quat_to_euler_near_nb
+    from man_sim.trig import atan2_near_nb
+
+    rng = np.random.default_rng(7)
+    worst = 0.0
+    for _ in range(5000):
+        e0 = rng.uniform([-1.4, -1.2, -3.14], [1.4, 1.2, 3.14])
+        e1 = e0 + rng.normal(0, 1, 3) * 10 ** rng.uniform(-8, -0.5)  # also beyond the series
+        q = euler_to_quat_nb(*e1)
+        got = quat_to_euler_near_nb(*q, e0[0], math.sin(e0[0]), math.cos(e0[0]), e0[1],
+                                    math.sin(e0[1]), math.cos(e0[1]), e0[2], math.sin(e0[2]),
+                                    math.cos(e0[2]))  # fmt: skip
+        ref = quat_to_euler_nb(*q)
+        d = np.abs(np.array(got) - np.array(ref))
+        d[2] = min(d[2], 2 * np.pi - d[2])  # ±π
+        worst = max(worst, d.max())
+        a0, r = e0[2], rng.uniform(0.1, 10.0)
+        y, x = r * math.sin(e1[2]), r * math.cos(e1[2])
+        worst = max(worst, abs(atan2_near_nb(y, x, a0, math.sin(a0), math.cos(a0))
+                               - math.atan2(y, x)))  # fmt: skip
+    print(f"worst |near - libm| = {worst / EPS:.1f} eps")
+    # measured 8 eps (1.8e-15 rad), at |θ| → 1.2 rad where asin's own slope 1/cos θ ≈ 3
+    # magnifies the rounding of sin θ in the reference
+    assert worst < 16 * EPS

@@ -57,7 +57,12 @@ import numpy as np
 from numba import njit
 
 from man_sim.airframe import Airframe
-from man_sim.attitude import euler_to_dcm_nb, euler_to_quat_sc_nb, quat_to_dcm_nb, quat_to_euler_nb
+from man_sim.attitude import (
+    euler_to_dcm_nb,
+    euler_to_quat_sc_nb,
+    quat_to_dcm_nb,
+    quat_to_euler_near_nb,
+)
 from man_sim.nav.ins import ins_step_sc
 from man_sim.nav.ukf import (
     merwe_weights,
@@ -247,6 +252,14 @@ def man_kernel(t, dv, gyro, ctrl, rho, tas, alpha, beta, hbaro, x0, P0, Qd, Rd,
         for s in range(ns):
             for i in range(n):
                 XT[i, s] = Sg[s, i]
+        # sin/cos of φ, θ, ψ from those of the half angles (for the VDM and the INS output)
+        for c in range(3):
+            for s in range(ns):
+                sh, ch = TR[2 + 2 * c, s], TR[3 + 2 * c, s]
+                T[2 * c, s] = 2.0 * sh * ch
+                T[2 * c + 1, s] = (ch - sh) * (ch + sh)
+        for s in range(ns):
+            T[6, s], T[7, s] = TR[0, s], TR[1, s]
         # f: INS with the sigma point's own rates for attitude (eq. 2.35)
         for s in range(ns):
             q0, q1, q2, q3 = euler_to_quat_sc_nb(TR[2, s], TR[3, s], TR[4, s], TR[5, s],
@@ -259,7 +272,9 @@ def man_kernel(t, dv, gyro, ctrl, rho, tas, alpha, beta, hbaro, x0, P0, Qd, Rd,
         for s in range(ns):
             for i in range(6):
                 Sf[s, i] = FT[i, s]
-            Sf[s, 6], Sf[s, 7], Sf[s, 8] = quat_to_euler_nb(FT[6, s], FT[7, s], FT[8, s], FT[9, s])
+            Sf[s, 6], Sf[s, 7], Sf[s, 8] = quat_to_euler_near_nb(
+                FT[6, s], FT[7, s], FT[8, s], FT[9, s], XT[6, s], T[0, s], T[1, s], XT[7, s],
+                T[2, s], T[3, s], XT[8, s], T[4, s], T[5, s])  # fmt: skip
             for i in range(9, 12):
                 Sf[s, i] = XT[i, s]
         # x⁻, P⁻ (yaw unwrapped about the central point for the mean, residuals wrapped)
@@ -293,14 +308,6 @@ def man_kernel(t, dv, gyro, ctrl, rho, tas, alpha, beta, hbaro, x0, P0, Qd, Rd,
         for i in range(4):
             u4[i] = 0.5 * (ctrl[k - 1, i] + ctrl[k, i])
         rk = 0.5 * (rho[k - 1] + rho[k])
-        # sin/cos of φ, θ, ψ from those of the half angles
-        for c in range(3):
-            for s in range(ns):
-                sh, ch = TR[2 + 2 * c, s], TR[3 + 2 * c, s]
-                T[2 * c, s] = 2.0 * sh * ch
-                T[2 * c + 1, s] = (ch - sh) * (ch + sh)
-        for s in range(ns):
-            T[6, s], T[7, s] = TR[0, s], TR[1, s]
         vdm_step_soa_nb(XT, T, u4, rk, wind, cv, pv, J, Jinv, dt, YT, VW)
         for s in range(ns):
             for i in range(3):

@@ -172,17 +172,21 @@ def unscented_mean_cov_nb(Wm, Wc, S, iang, xm, P, D, Qdiag):
 @njit(cache=True, error_model="numpy")
 def sym_wcov_nb(Wc, D, m, out):
     """``out[:m, :m] = Σ_i Wc[i] (D[i] D[i]ᵀ)`` over the first m columns of D, summed in i order
-    as filterpy's ``P += Wc[i] * outer(y, y)``. Each term is ``Wc[i] * (D[i,j] * D[i,k])``, so
-    the result is exactly symmetric (the product commutes) without mirroring."""
+    as filterpy's ``P += Wc[i] * outer(y, y)``. Each term is ``Wc[i] * (D[i,j] * D[i,k])``, the
+    same for (j, k) and (k, j) (the product commutes), so the upper triangle is summed and
+    mirrored: the same numbers as the full sum at half the work."""
     for j in range(m):
-        for k in range(m):
+        for k in range(j, m):
             out[j, k] = 0.0
     for i in range(D.shape[0]):
         w = Wc[i]
         for j in range(m):
             dj = D[i, j]
-            for k in range(m):
+            for k in range(j, m):
                 out[j, k] += w * (dj * D[i, k])
+    for j in range(m):
+        for k in range(j + 1, m):
+            out[k, j] = out[j, k]
 
 
 @njit(cache=True, error_model="numpy")
@@ -210,18 +214,20 @@ def ukf_update_nb(x, P, DX, Sz, m, z, Rdiag, Wm, Wc, work, innov):
     for i in range(ns):
         for j in range(m):
             DZ[i, j] = Sz[i, j] - zh[j]
-    # S = Σ Wc (dz dzᵀ) + R (exactly symmetric)
+    # S = Σ Wc (dz dzᵀ) + R (upper triangle summed, mirrored: exactly symmetric)
     for j in range(m):
-        for k in range(m):
+        for k in range(j, m):
             S[j, k] = 0.0
     for i in range(ns):
         w = Wc[i]
         for j in range(m):
             dj = DZ[i, j]
-            for k in range(m):
+            for k in range(j, m):
                 S[j, k] += w * (dj * DZ[i, k])
     for j in range(m):
         S[j, j] += Rdiag[j]
+        for k in range(j + 1, m):
+            S[k, j] = S[j, k]
     # Pxzᵀ = Σ Wc (dz dxᵀ)  (filterpy's cross_variance, Wc * (dx_a dz_j))
     for j in range(m):
         for a in range(n):
@@ -283,11 +289,11 @@ def ukf_update_nb(x, P, DX, Sz, m, z, Rdiag, Wm, Wc, work, innov):
             TT[j, a] = acc[a]
     # P -= K T (filterpy's P - dot(K, dot(S, K.T))); upper triangle kept, mirrored
     for a in range(n):
-        for b in range(n):
+        for b in range(a, n):
             acc[b] = 0.0
         for j in range(m):
             kj = KT[j, a]
-            for b in range(n):
+            for b in range(a, n):
                 acc[b] += kj * TT[j, b]
         for b in range(a, n):
             P[a, b] -= acc[b]

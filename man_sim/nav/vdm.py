@@ -46,7 +46,7 @@ from numba import njit
 from man_sim.airframe import Airframe
 from man_sim.attitude import wrap_pi_nb
 from man_sim.earth import OMEGA_IE, gravity_ned_sc_nb, radii_sin_nb
-from man_sim.trig import D_MAX, sincos_near_nb, sincos_small_nb
+from man_sim.trig import D_MAX, atan2_near_nb, sincos_near_nb, sincos_small_nb
 
 
 @njit(cache=True, error_model="numpy")
@@ -179,6 +179,20 @@ def air_angles_nb(u, v, w, V):
 
 
 @njit(cache=True, error_model="numpy")
+def air_angles_near_nb(u, v, w, V, a0, ca0, sa0, b0, sb0, cb0):
+    """:func:`air_angles_nb` for air data close to a known (α0, β0) with their sin/cos — the
+    VDM midpoint, half a step from the first evaluation: α = atan2(w, u), β = atan2(v, √(u²+w²))
+    (= asin(v/V)) by :func:`man_sim.trig.atan2_near_nb` (series, exact to rounding; libm when
+    the change is not small)."""
+    ruw = math.sqrt(u * u + w * w)
+    if V > 1e-9 and ruw > 0.0:
+        alpha = atan2_near_nb(w, u, a0, sa0, ca0)
+        beta = atan2_near_nb(v, ruw, b0, sb0, cb0)
+        return alpha, beta, u / ruw, w / ruw
+    return air_angles_nb(u, v, w, V)
+
+
+@njit(cache=True, error_model="numpy")
 def deriv_given_air_nb(h, vn, ve, vd, wx, wy, wz, sr, cr, sp, cp, sy, cy, sl, cl,
                        V, alpha, beta, ca, sa, de, da, dr, thr, rho, cv, pv, J, Jinv):  # fmt: skip
     """ẋ (12-tuple) of the VDM (module docstring) once the air data V, α, β are known: the
@@ -285,12 +299,14 @@ def vdm_step_batch_into(X, ctrl, rho, wind, cv, pv, J, Jinv, dt, out):
 
 
 @njit(cache=True, error_model="numpy")
-def vdm_deriv_soa_nb(X, T, ctrl, rho, wind, cv, pv, J, Jinv, A, D):
+def vdm_deriv_soa_nb(X, T, ctrl, rho, wind, cv, pv, J, Jinv, A, D, A0, near):
     """:func:`vdm_deriv_sc_nb` for many states at once, laid out *state-major* so that the
     libm-free parts vectorise over the states (AVX): ``X`` (12, ns) states, ``T`` (8, ns)
     [sin φ, cos φ, sin θ, cos θ, sin ψ, cos ψ, sin L, cos L], ``A`` (8, ns) scratch, ``D``
-    (12, ns) receives ẋ. Three passes: air velocity (vector), α/β (atan2/asin, scalar), the
-    rest (vector). Same expressions as the scalar kernel, so the same numbers."""
+    (12, ns) receives ẋ. Three passes: air velocity, α/β (atan2/asin), the rest. Same
+    expressions as the scalar kernel, so the same numbers; with ``near`` (the midpoint of
+    :func:`vdm_step_soa_nb`) α and β come from the first evaluation's air data ``A0`` by
+    :func:`air_angles_near_nb` (equal to libm's to ~1e-16 rad, no atan2/asin calls)."""
     ns = X.shape[1]
     wn, we, wd = wind[0], wind[1], wind[2]
     for s in range(ns):
@@ -300,8 +316,22 @@ def vdm_deriv_soa_nb(X, T, ctrl, rho, wind, cv, pv, J, Jinv, A, D):
         A[1, s] = v
         A[2, s] = w
         A[3, s] = math.sqrt(u * u + v * v + w * w)
-    for s in range(ns):
-        A[4, s], A[5, s], A[6, s], A[7, s] = air_angles_nb(A[0, s], A[1, s], A[2, s], A[3, s])
+    if near:
+        # the midpoint: α, β half a step from those of the first evaluation (A0)
+        for s in range(ns):
+            V0 = A0[3, s]
+            if V0 > 1e-9:
+                sb0 = A0[1, s] / V0
+                cb0 = math.sqrt(A0[0, s] * A0[0, s] + A0[2, s] * A0[2, s]) / V0
+                A[4, s], A[5, s], A[6, s], A[7, s] = air_angles_near_nb(
+                    A[0, s], A[1, s], A[2, s], A[3, s], A0[4, s], A0[6, s], A0[7, s], A0[5, s],
+                    sb0, cb0)  # fmt: skip
+            else:
+                A[4, s], A[5, s], A[6, s], A[7, s] = air_angles_nb(A[0, s], A[1, s], A[2, s],
+                                                                   A[3, s])  # fmt: skip
+    else:
+        for s in range(ns):
+            A[4, s], A[5, s], A[6, s], A[7, s] = air_angles_nb(A[0, s], A[1, s], A[2, s], A[3, s])
     de, da, dr, thr = ctrl[0], ctrl[1], ctrl[2], ctrl[3]
     for s in range(ns):
         r = deriv_given_air_nb(X[2, s], X[3, s], X[4, s], X[5, s], X[9, s], X[10, s], X[11, s],
@@ -321,14 +351,16 @@ _T_STATE = (6, 7, 8, 0)
 def vdm_step_soa_nb(X, T, ctrl, rho, wind, cv, pv, J, Jinv, dt, OUT, W):
     """:func:`vdm_step_sc_nb` (explicit midpoint) for many states, state-major: ``X`` (12, ns),
     ``T`` (8, ns) their sin/cos (see :func:`vdm_deriv_soa_nb`), ``OUT`` (12, ns) the predicted
-    states (yaw wrapped), ``W`` scratch (40, ns) from :func:`vdm_soa_work`. The midpoint sin/cos
-    come from ``T`` by the angle-addition series (libm only where |Δ| > D_MAX)."""
+    states (yaw wrapped), ``W`` scratch (48, ns) from :func:`vdm_soa_work`. The midpoint sin/cos
+    come from ``T`` by the angle-addition series (libm only where |Δ| > D_MAX), its α, β from
+    the first evaluation's (:func:`air_angles_near_nb`)."""
     ns = X.shape[1]
     D = W[0:12]
     XM = W[12:24]
     TM = W[24:32]
-    A = W[32:40]
-    vdm_deriv_soa_nb(X, T, ctrl, rho, wind, cv, pv, J, Jinv, A, D)
+    A0 = W[32:40]
+    A = W[40:48]
+    vdm_deriv_soa_nb(X, T, ctrl, rho, wind, cv, pv, J, Jinv, A0, D, A0, False)
     h = 0.5 * dt
     for i in range(12):
         for s in range(ns):
@@ -344,7 +376,7 @@ def vdm_step_soa_nb(X, T, ctrl, rho, wind, cv, pv, J, Jinv, dt, OUT, W):
             if not abs(XM[j, s] - X[j, s]) <= D_MAX:
                 TM[2 * c, s] = math.sin(XM[j, s])
                 TM[2 * c + 1, s] = math.cos(XM[j, s])
-    vdm_deriv_soa_nb(XM, TM, ctrl, rho, wind, cv, pv, J, Jinv, A, D)
+    vdm_deriv_soa_nb(XM, TM, ctrl, rho, wind, cv, pv, J, Jinv, A, D, A0, True)
     for i in range(12):
         for s in range(ns):
             OUT[i, s] = X[i, s] + dt * D[i, s]
@@ -354,8 +386,8 @@ def vdm_step_soa_nb(X, T, ctrl, rho, wind, cv, pv, J, Jinv, dt, OUT, W):
 
 @njit(cache=True, error_model="numpy")
 def vdm_soa_work(ns):
-    """Scratch for :func:`vdm_step_soa_nb`: (40, ns) doubles."""
-    return np.empty((40, ns))
+    """Scratch for :func:`vdm_step_soa_nb`: (48, ns) doubles."""
+    return np.empty((48, ns))
 
 
 class VDM:
