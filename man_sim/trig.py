@@ -58,7 +58,7 @@ def sincos_near_nb(a, s0, c0, d):
 @njit(cache=True, error_model="numpy")
 def sincos_near_series_nb(a, s0, c0, d):
     """:func:`sincos_near_nb` without the libm fallback: valid (exact to rounding) only for
-    |d| ≤ D_MAX, which the caller guarantees; branch-free, so it vectorises."""
+    |d| ≤ D_MAX, which the caller guarantees; branch-free."""
     sd, cd = sincos_small_nb(d)
     return s0 * cd + c0 * sd, c0 * cd - s0 * sd
 

@@ -150,7 +150,7 @@ ROT_SERIES_MAX2: float = 0.04
 @njit(cache=True, error_model="numpy")
 def rotation_series(a2):
     """:func:`rotation_terms` by Taylor series in a² (valid for a² < ROT_SERIES_MAX2: the next
-    term is < 1e-19 relative, i.e. exact to rounding; no sqrt/sin/cos, so it vectorises)."""
+    term is < 1e-19 relative, i.e. exact to rounding; no sqrt/sin/cos)."""
     c1 = 0.5 - a2 * (1.0 / 24.0 - a2 * (1.0 / 720.0 - a2 * (1.0 / 40320.0 - a2 * (
         1.0 / 3628800.0 - a2 * (1.0 / 479001600.0)))))  # fmt: skip
     c2 = 1.0 / 6.0 - a2 * (1.0 / 120.0 - a2 * (1.0 / 5040.0 - a2 * (1.0 / 362880.0 - a2 * (

@@ -36,6 +36,14 @@ what identifies them as variances. ``"man-sim"`` (the default) scales with dt; s
 Divergence (non-positive-definite (n+λ)P or S, non-finite state) ends the run with status
 ``diverged`` and the time; the rest of the output is NaN. No exception escapes the kernel.
 
+Cost: the trig of each sigma point is computed once per step and shared by the INS and the VDM
+(:func:`sigma_trig_nb`: one sin/cos pair per Cholesky row for the two points x ± U[k], by angle
+addition); sin/cos half a step away, the rotation-vector terms and the INS/VDM output angles
+come from series about the known values (:mod:`man_sim.trig`, exact to ~1e-16), so a step makes
+~25 atan2 and a few dozen sin/cos calls instead of ~1,250 libm calls. All kernels use numba's
+``error_model="numpy"`` (a division by zero gives inf/NaN, caught as ``diverged``, instead of
+raising, and the divisions carry no zero test). ``benchmarks/nav.py`` measures it.
+
 Numerics (measured in ``tests/test_ukf.py``): :func:`man_kernel` equals
 :func:`filterpy_reference` to a few 1e-8 of the filter's own σ per state over 100 steps at
 α = 0.5, which is the round-off sensitivity of the filter itself (filterpy against filterpy
@@ -248,7 +256,7 @@ def man_kernel(t, dv, gyro, ctrl, rho, tas, alpha, beta, hbaro, x0, P0, Qd, Rd,
         if not sigma_points_nb(x, P, lam, U, Sg):
             return X, Pd, INN, 1, k
         sigma_trig_nb(x, U, TR)
-        # state-major copy of the sigma points (the VDM passes vectorise over them)
+        # state-major copy of the sigma points (for the VDM passes)
         for s in range(ns):
             for i in range(n):
                 XT[i, s] = Sg[s, i]

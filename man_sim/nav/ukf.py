@@ -201,7 +201,7 @@ def ukf_update_nb(x, P, DX, Sz, m, z, Rdiag, Wm, Wc, work, innov):
 
     Gains and cross covariances are held transposed, (m, n), so that the inner loops run over
     the n states contiguously; every element is still summed in filterpy's order. Each
-    intermediate has its own array (no aliasing), so the inner loops vectorise.
+    intermediate has its own array (no aliasing between them).
     """
     ns, n = DX.shape
     DZ, S, Uf, PT, KT, TT, zh, acc = work

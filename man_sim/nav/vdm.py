@@ -196,7 +196,7 @@ def air_angles_near_nb(u, v, w, V, a0, ca0, sa0, b0, sb0, cb0):
 def deriv_given_air_nb(h, vn, ve, vd, wx, wy, wz, sr, cr, sp, cp, sy, cy, sl, cl,
                        V, alpha, beta, ca, sa, de, da, dr, thr, rho, cv, pv, J, Jinv):  # fmt: skip
     """ẋ (12-tuple) of the VDM (module docstring) once the air data V, α, β are known: the
-    branch-free, libm-free rest of :func:`vdm_deriv_nb` (vectorises over sigma points)."""
+    libm-free rest of :func:`vdm_deriv_nb`."""
     c00, c01, c02 = cp * cy, -cr * sy + sr * sp * cy, sr * sy + cr * sp * cy
     c10, c11, c12 = cp * sy, cr * cy + sr * sp * sy, -sr * cy + cr * sp * sy
     c20, c21, c22 = -sp, sr * cp, cr * cp
@@ -301,7 +301,7 @@ def vdm_step_batch_into(X, ctrl, rho, wind, cv, pv, J, Jinv, dt, out):
 @njit(cache=True, error_model="numpy")
 def vdm_deriv_soa_nb(X, T, ctrl, rho, wind, cv, pv, J, Jinv, A, D, A0, near):
     """:func:`vdm_deriv_sc_nb` for many states at once, laid out *state-major* so that the
-    libm-free parts vectorise over the states (AVX): ``X`` (12, ns) states, ``T`` (8, ns)
+    libm calls sit in one pass of their own: ``X`` (12, ns) states, ``T`` (8, ns)
     [sin φ, cos φ, sin θ, cos θ, sin ψ, cos ψ, sin L, cos L], ``A`` (8, ns) scratch, ``D``
     (12, ns) receives ẋ. Three passes: air velocity, α/β (atan2/asin), the rest. Same
     expressions as the scalar kernel, so the same numbers; with ``near`` (the midpoint of
