@@ -164,7 +164,7 @@ def geo_nb(lat):
     return s, math.cos(lat), rn, re
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def radii_sin_nb(s):
     """(RN, RE) (m) from s = sin L (thesis eq. 2.33-2.34, Groves 2013 eq. 2.105-2.106), for
     callers that already hold sin L (:func:`radii_nb`, :func:`geo_nb`, the MAN kernel)."""
@@ -173,7 +173,7 @@ def radii_sin_nb(s):
     return re * (1.0 - E2) / d, re
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def gravity_ned_sc_nb(sl, cl, re, h):
     """:func:`gravity_ned_nb` from sin L, cos L and RE (bit-identical: the same operations as
     geodetic_to_ecef_nb(lat, 0, h) → gravity_ecef_nb → NED, with the lon = 0 terms dropped,

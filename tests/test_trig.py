@@ -52,8 +52,9 @@ def _sigma(alpha):
 def test_sigma_trig_equals_libm_at_sigma_points():
     for alpha in (1e-3, 0.5, 1.0):
         x, U, S = _sigma(alpha)
-        TR = np.empty((8, 25))
+        TR = np.empty(8 * 25)
         sigma_trig_nb(x, U, TR)
+        TR = TR.reshape(8, 25)
         ref = np.stack([np.sin(S[:, 0]), np.cos(S[:, 0])]
                        + sum(([np.sin(0.5 * S[:, j]), np.cos(0.5 * S[:, j])] for j in (6, 7, 8)),
                              []))  # fmt: skip
@@ -77,8 +78,8 @@ def test_state_major_vdm_equals_per_point_to_rounding():
     for c, j in enumerate((6, 7, 8, 0)):
         T[2 * c], T[2 * c + 1] = np.sin(XT[j]), np.cos(XT[j])
     out = np.empty((12, 25))
-    vdm_step_soa_nb(XT, T, u, 1.19, wind, vdm.cv, vdm.pv, vdm.J, vdm.Jinv, 0.01, out,
-                    vdm_soa_work(25))  # fmt: skip
+    vdm_step_soa_nb(XT.ravel(), T.ravel(), u, 1.19, wind, vdm.cv, vdm.pv, vdm.J, vdm.Jinv, 0.01,
+                    out.reshape(-1), vdm_soa_work())  # fmt: skip
     rel = np.abs(out.T - ref) / np.maximum(np.abs(ref), 1.0)
     print(f"max relative difference {rel.max():.2e}")
     assert rel.max() < 4 * EPS

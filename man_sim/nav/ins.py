@@ -62,7 +62,7 @@ from man_sim.attitude import (
     quat_to_euler_nb,
 )
 from man_sim.earth import OMEGA_IE, geo_nb, gravity_ned_sc_nb, radii_sin_nb
-from man_sim.trig import sincos_near_nb
+from man_sim.trig import sincos_near_nb, sincos_near_series_nb
 
 #: Names of the 9 INS states, in order.
 STATE_NAMES: tuple[str, ...] = (
@@ -163,19 +163,13 @@ def rotation_series(a2):
     return c1, c2, ch, sh
 
 
-@njit(cache=True, error_model="numpy")
-def ins_step_sc(lat, lon, h, vn, ve, vd, sl, cl, q0, q1, q2, q3,
-                dvx, dvy, dvz, dthx, dthy, dthz, dt):  # fmt: skip
-    """One INS step (module docstring) from sin/cos of the latitude (``sl``, ``cl``) and the
-    attitude as the unit quaternion q_b^n; returns ``(lat, lon, h, vN, vE, vD, q0..q3)`` after
-    the step, the quaternion normalised with q0 ≥ 0.
-
-    sin/cos at the mid-interval and final latitudes come from (sl, cl) by the angle-addition
-    series (:func:`man_sim.trig.sincos_near_nb`, exact to rounding), RN/RE from sin L; the
-    rotation-vector functions of Δθ and ξ from :func:`rotation_terms`. With ``sl, cl`` the
-    caller's, the sigma points of the MAN filter share them (:mod:`man_sim.nav.man`).
-    """
-    c1, c2, bc, bs = rotation_terms(dthx * dthx + dthy * dthy + dthz * dthz)
+@njit(cache=True, error_model="numpy", inline="always")
+def _ins_body(lat, lon, h, vn, ve, vd, sl, cl, q0, q1, q2, q3,
+              dvx, dvy, dvz, dthx, dthy, dthz, dt, series):  # fmt: skip
+    """The INS step of :func:`ins_step_sc`; ``series`` (a constant at each call site, folded
+    away after inlining) selects the series-only helpers of :func:`ins_step_series`."""
+    a2 = dthx * dthx + dthy * dthy + dthz * dthz
+    c1, c2, bc, bs = rotation_series(a2) if series else rotation_terms(a2)
     cx = dthy * dvz - dthz * dvy
     cy = dthz * dvx - dthx * dvz
     cz = dthx * dvy - dthy * dvx
@@ -200,21 +194,62 @@ def ins_step_sc(lat, lon, h, vn, ve, vd, sl, cl, q0, q1, q2, q3,
     vnm = 0.5 * (vn + vn1)
     vem = 0.5 * (ve + ve1)
     vdm = 0.5 * (vd + vd1)
-    sm, cm = sincos_near_nb(latm, s0, c0, latm - lat)
+    if series:
+        sm, cm = sincos_near_series_nb(latm, s0, c0, latm - lat)
+    else:
+        sm, cm = sincos_near_nb(latm, s0, c0, latm - lat)
     rnm, rem = radii_sin_nb(sm)
     tn, te, td, an, ae, ad = _rates_accel(sm, cm, rnm, rem, hm, vnm, vem, vdm)
     xi_x, xi_y, xi_z = tn * dt, te * dt, td * dt
     vn1, ve1, vd1, h1, lat1 = _vel_height_lat(lat, h, vn, ve, vd, rn0, un_x, un_y, un_z,
                                               fn_x, fn_y, fn_z, xi_x, xi_y, xi_z, an, ae, ad, dt)  # fmt: skip
-    s1, c1_ = sincos_near_nb(lat1, s0, c0, lat1 - lat)
+    if series:
+        s1, c1_ = sincos_near_series_nb(lat1, s0, c0, lat1 - lat)
+    else:
+        s1, c1_ = sincos_near_nb(lat1, s0, c0, lat1 - lat)
     re1 = radii_sin_nb(s1)[1]
     lon1 = lon + 0.5 * dt * (ve / ((re0 + h) * c0) + ve1 / ((re1 + h1) * c1_))
     # attitude: q(−ξ) ⊗ q ⊗ q(Δθ) (Groves eq. 5.75-5.77)
     r0, r1, r2, r3 = quat_mult_nb(q0, q1, q2, q3, bc, bs * dthx, bs * dthy, bs * dthz)
-    _, _, nc, ns = rotation_terms(xi_x * xi_x + xi_y * xi_y + xi_z * xi_z)
+    x2 = xi_x * xi_x + xi_y * xi_y + xi_z * xi_z
+    _, _, nc, ns = rotation_series(x2) if series else rotation_terms(x2)
     r0, r1, r2, r3 = quat_mult_nb(nc, -ns * xi_x, -ns * xi_y, -ns * xi_z, r0, r1, r2, r3)
     r0, r1, r2, r3 = quat_normalize_nb(r0, r1, r2, r3)
     return lat1, lon1, h1, vn1, ve1, vd1, r0, r1, r2, r3
+
+
+@njit(cache=True, error_model="numpy")
+def ins_step_sc(lat, lon, h, vn, ve, vd, sl, cl, q0, q1, q2, q3,
+                dvx, dvy, dvz, dthx, dthy, dthz, dt):  # fmt: skip
+    """One INS step (module docstring) from sin/cos of the latitude (``sl``, ``cl``) and the
+    attitude as the unit quaternion q_b^n; returns ``(lat, lon, h, vN, vE, vD, q0..q3)`` after
+    the step, the quaternion normalised with q0 ≥ 0.
+
+    sin/cos at the mid-interval and final latitudes come from (sl, cl) by the angle-addition
+    series (:func:`man_sim.trig.sincos_near_nb`, exact to rounding), RN/RE from sin L; the
+    rotation-vector functions of Δθ and ξ from :func:`rotation_terms`. With ``sl, cl`` the
+    caller's, the sigma points of the MAN filter share them (:mod:`man_sim.nav.man`).
+    """
+    return _ins_body(lat, lon, h, vn, ve, vd, sl, cl, q0, q1, q2, q3,
+                     dvx, dvy, dvz, dthx, dthy, dthz, dt, False)  # fmt: skip
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def ins_step_series(lat, lon, h, vn, ve, vd, sl, cl, q0, q1, q2, q3,
+                    dvx, dvy, dvz, dthx, dthy, dthz, dt):  # fmt: skip
+    """:func:`ins_step_sc` with the series-only helpers (:func:`rotation_series`,
+    :func:`man_sim.trig.sincos_near_series_nb`): exact to rounding when |Δθ|² <
+    ROT_SERIES_MAX2 and the latitude moves < D_MAX in the step, which the caller checks
+    (:func:`series_ok`). Branch- and libm-free, so a loop over sigma points vectorises."""
+    return _ins_body(lat, lon, h, vn, ve, vd, sl, cl, q0, q1, q2, q3,
+                     dvx, dvy, dvz, dthx, dthy, dthz, dt, True)  # fmt: skip
+
+
+@njit(cache=True, error_model="numpy")
+def series_ok(dthx, dthy, dthz, vn, dt):
+    """True if :func:`ins_step_series` is exact for this step: |Δθ|² < ROT_SERIES_MAX2 and
+    |vN|·dt < 1e5 m (the latitude moves far less than D_MAX; ξ is then tiny too)."""
+    return dthx * dthx + dthy * dthy + dthz * dthz < ROT_SERIES_MAX2 and abs(vn) * dt < 1e5
 
 
 @njit(cache=True, error_model="numpy")

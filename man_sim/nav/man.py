@@ -40,9 +40,15 @@ Cost: the trig of each sigma point is computed once per step and shared by the I
 (:func:`sigma_trig_nb`: one sin/cos pair per Cholesky row for the two points x ± U[k], by angle
 addition); sin/cos half a step away, the rotation-vector terms and the INS/VDM output angles
 come from series about the known values (:mod:`man_sim.trig`, exact to ~1e-16), so a step makes
-~25 atan2 and a few dozen sin/cos calls instead of ~1,250 libm calls. All kernels use numba's
-``error_model="numpy"`` (a division by zero gives inf/NaN, caught as ``diverged``, instead of
-raising, and the divisions carry no zero test). ``benchmarks/nav.py`` measures it.
+~25 atan2 and a few dozen sin/cos calls instead of ~1,250 libm calls. The INS step and the VDM
+run over all 25 sigma points at once in state-major work arrays with the fixed row length
+:data:`~man_sim.nav.vdm.NS`, which LLVM vectorises (AVX2, 4 points per instruction): the loops
+hold no libm calls (the INS uses its series-only form when :func:`~man_sim.nav.ins.series_ok`
+holds for every point, else the guarded one point by point; the VDM's atan2/asin sit in a pass
+of their own), no array arguments (coefficients go in as tuples) and no run-time overlap
+checks (constant strides). All kernels use numba's ``error_model="numpy"`` (a division by zero
+gives inf/NaN, caught as ``diverged``, instead of raising; without it every division carries
+a zero test and no loop vectorises). ``benchmarks/nav.py`` measures the step.
 
 Numerics (measured in ``tests/test_ukf.py``): :func:`man_kernel` equals
 :func:`filterpy_reference` to a few 1e-8 of the filter's own σ per state over 100 steps at
@@ -71,7 +77,7 @@ from man_sim.attitude import (
     quat_to_dcm_nb,
     quat_to_euler_near_nb,
 )
-from man_sim.nav.ins import ins_step_sc
+from man_sim.nav.ins import ins_step_sc, ins_step_series, series_ok
 from man_sim.nav.ukf import (
     merwe_weights,
     sigma_points_nb,
@@ -81,7 +87,7 @@ from man_sim.nav.ukf import (
     wrap_angle,
     wrap_angle_nb,
 )
-from man_sim.nav.vdm import VDM, vdm_soa_work, vdm_step_soa_nb
+from man_sim.nav.vdm import NS, VDM, vdm_soa_work, vdm_step_soa_nb
 from man_sim.trig import sincos_pm_nb
 
 #: State names, in order.
@@ -190,7 +196,7 @@ def _h_air_dcm(c, xf, wind, out, j):
 @njit(cache=True, error_model="numpy")
 def sigma_trig_nb(x, U, TR):
     """sin/cos of the latitude and of the *half* Euler angles at every Merwe sigma point into
-    ``TR`` (8, 2n+1) = [sin L, cos L, sin φ/2, cos φ/2, sin θ/2, cos θ/2, sin ψ/2, cos ψ/2].
+    ``TR`` (8·(2n+1), state-major: row c at c·(2n+1)) = [sin L, cos L, sin φ/2, cos φ/2, sin θ/2, cos θ/2, sin ψ/2, cos ψ/2].
 
     ``U`` is the upper factor :func:`~man_sim.nav.ukf.sigma_points_nb` left (χ_{k+1} = x + U[k],
     χ_{n+k+1} = x − U[k]). The central values come from libm; the pair x ± U[k, j] shares one
@@ -199,20 +205,21 @@ def sigma_trig_nb(x, U, TR):
     instead of 100 per step; the values equal libm's at the sigma points to a few ulp.
     """
     n = x.shape[0]
+    ns = 2 * n + 1
     for c in range(4):
         j = 0 if c == 0 else 5 + c
         f = 1.0 if c == 0 else 0.5
         s0, c0 = math.sin(f * x[j]), math.cos(f * x[j])
-        TR[2 * c, 0], TR[2 * c + 1, 0] = s0, c0
+        TR[2 * c * ns], TR[(2 * c + 1) * ns] = s0, c0
         for k in range(n):
             u = U[k, j] if k <= j else 0.0
             if u == 0.0:
-                TR[2 * c, k + 1], TR[2 * c + 1, k + 1] = s0, c0
-                TR[2 * c, n + k + 1], TR[2 * c + 1, n + k + 1] = s0, c0
+                TR[2 * c * ns + k + 1], TR[(2 * c + 1) * ns + k + 1] = s0, c0
+                TR[2 * c * ns + n + k + 1], TR[(2 * c + 1) * ns + n + k + 1] = s0, c0
             else:
                 sp_, cp_, sm_, cm_ = sincos_pm_nb(s0, c0, f * u)
-                TR[2 * c, k + 1], TR[2 * c + 1, k + 1] = sp_, cp_
-                TR[2 * c, n + k + 1], TR[2 * c + 1, n + k + 1] = sm_, cm_
+                TR[2 * c * ns + k + 1], TR[(2 * c + 1) * ns + k + 1] = sp_, cp_
+                TR[2 * c * ns + n + k + 1], TR[(2 * c + 1) * ns + n + k + 1] = sm_, cm_
 
 
 @njit(cache=True, error_model="numpy")
@@ -237,12 +244,14 @@ def man_kernel(t, dv, gyro, ctrl, rho, tas, alpha, beta, hbaro, x0, P0, Qd, Rd,
     U = np.empty((n, n))
     Sg = np.empty((ns, n))
     Sf = np.empty((ns, n))
-    TR = np.empty((8, ns))
-    FT = np.empty((10, ns))
-    XT = np.empty((n, ns))
-    T = np.empty((8, ns))
-    YT = np.empty((n, ns))
-    VW = vdm_soa_work(ns)
+    # state-major work arrays, flat with the fixed row length NS = 2n+1 = 25 (element [i, s] at
+    # i * NS + s): constant strides let LLVM vectorise the INS and VDM loops over sigma points
+    TR = np.empty(8 * NS)
+    FT = np.empty(10 * NS)
+    XT = np.empty(n * NS)
+    T = np.empty(8 * NS)
+    YT = np.empty(n * NS)
+    VW = vdm_soa_work()
     DX = np.empty((ns, n))
     Hz = np.empty((ns, 13))
     z = np.zeros(13)
@@ -257,34 +266,59 @@ def man_kernel(t, dv, gyro, ctrl, rho, tas, alpha, beta, hbaro, x0, P0, Qd, Rd,
             return X, Pd, INN, 1, k
         sigma_trig_nb(x, U, TR)
         # state-major copy of the sigma points (for the VDM passes)
-        for s in range(ns):
+        for s in range(NS):
             for i in range(n):
-                XT[i, s] = Sg[s, i]
+                XT[i * NS + s] = Sg[s, i]
         # sin/cos of φ, θ, ψ from those of the half angles (for the VDM and the INS output)
         for c in range(3):
-            for s in range(ns):
-                sh, ch = TR[2 + 2 * c, s], TR[3 + 2 * c, s]
-                T[2 * c, s] = 2.0 * sh * ch
-                T[2 * c + 1, s] = (ch - sh) * (ch + sh)
-        for s in range(ns):
-            T[6, s], T[7, s] = TR[0, s], TR[1, s]
-        # f: INS with the sigma point's own rates for attitude (eq. 2.35)
-        for s in range(ns):
-            q0, q1, q2, q3 = euler_to_quat_sc_nb(TR[2, s], TR[3, s], TR[4, s], TR[5, s],
-                                                 TR[6, s], TR[7, s])  # fmt: skip
-            r = ins_step_sc(XT[0, s], XT[1, s], XT[2, s], XT[3, s], XT[4, s], XT[5, s],
-                            TR[0, s], TR[1, s], q0, q1, q2, q3, dv[k, 0], dv[k, 1], dv[k, 2],
-                            XT[9, s] * dt, XT[10, s] * dt, XT[11, s] * dt, dt)  # fmt: skip
-            for i in range(10):
-                FT[i, s] = r[i]
-        for s in range(ns):
+            for s in range(NS):
+                sh, ch = TR[(2 + 2 * c) * NS + s], TR[(3 + 2 * c) * NS + s]
+                T[2 * c * NS + s] = 2.0 * sh * ch
+                T[(2 * c + 1) * NS + s] = (ch - sh) * (ch + sh)
+        for s in range(NS):
+            T[6 * NS + s], T[7 * NS + s] = TR[s], TR[NS + s]
+        # f: INS with the sigma point's own rates for attitude (eq. 2.35): all points at once
+        # with the series-only step where it is exact for every point (vectorised), else one by
+        # one with the guarded step
+        series = True
+        for s in range(NS):
+            if not series_ok(XT[9 * NS + s] * dt, XT[10 * NS + s] * dt, XT[11 * NS + s] * dt,
+                             XT[3 * NS + s], dt):  # fmt: skip
+                series = False
+        dvx, dvy, dvz = dv[k, 0], dv[k, 1], dv[k, 2]
+        if series:
+            for s in range(NS):
+                q0, q1, q2, q3 = euler_to_quat_sc_nb(TR[2 * NS + s], TR[3 * NS + s],
+                                                     TR[4 * NS + s], TR[5 * NS + s],
+                                                     TR[6 * NS + s], TR[7 * NS + s])  # fmt: skip
+                r = ins_step_series(XT[s], XT[NS + s], XT[2 * NS + s], XT[3 * NS + s],
+                                    XT[4 * NS + s], XT[5 * NS + s], T[6 * NS + s], T[7 * NS + s],
+                                    q0, q1, q2, q3, dvx, dvy, dvz, XT[9 * NS + s] * dt,
+                                    XT[10 * NS + s] * dt, XT[11 * NS + s] * dt, dt)  # fmt: skip
+                FT[s], FT[NS + s], FT[2 * NS + s], FT[3 * NS + s], FT[4 * NS + s] = r[:5]
+                FT[5 * NS + s], FT[6 * NS + s], FT[7 * NS + s], FT[8 * NS + s] = r[5:9]
+                FT[9 * NS + s] = r[9]
+        else:
+            for s in range(NS):
+                q0, q1, q2, q3 = euler_to_quat_sc_nb(TR[2 * NS + s], TR[3 * NS + s],
+                                                     TR[4 * NS + s], TR[5 * NS + s],
+                                                     TR[6 * NS + s], TR[7 * NS + s])  # fmt: skip
+                r = ins_step_sc(XT[s], XT[NS + s], XT[2 * NS + s], XT[3 * NS + s],
+                                XT[4 * NS + s], XT[5 * NS + s], T[6 * NS + s], T[7 * NS + s],
+                                q0, q1, q2, q3, dvx, dvy, dvz, XT[9 * NS + s] * dt,
+                                XT[10 * NS + s] * dt, XT[11 * NS + s] * dt, dt)  # fmt: skip
+                FT[s], FT[NS + s], FT[2 * NS + s], FT[3 * NS + s], FT[4 * NS + s] = r[:5]
+                FT[5 * NS + s], FT[6 * NS + s], FT[7 * NS + s], FT[8 * NS + s] = r[5:9]
+                FT[9 * NS + s] = r[9]
+        for s in range(NS):
             for i in range(6):
-                Sf[s, i] = FT[i, s]
+                Sf[s, i] = FT[i * NS + s]
             Sf[s, 6], Sf[s, 7], Sf[s, 8] = quat_to_euler_near_nb(
-                FT[6, s], FT[7, s], FT[8, s], FT[9, s], XT[6, s], T[0, s], T[1, s], XT[7, s],
-                T[2, s], T[3, s], XT[8, s], T[4, s], T[5, s])  # fmt: skip
+                FT[6 * NS + s], FT[7 * NS + s], FT[8 * NS + s], FT[9 * NS + s], Sg[s, 6], T[s],
+                T[NS + s], Sg[s, 7], T[2 * NS + s], T[3 * NS + s], Sg[s, 8], T[4 * NS + s],
+                T[5 * NS + s])  # fmt: skip
             for i in range(9, 12):
-                Sf[s, i] = XT[i, s]
+                Sf[s, i] = Sg[s, i]
         # x⁻, P⁻ (yaw unwrapped about the central point for the mean, residuals wrapped)
         unscented_mean_cov_nb(Wm, Wc, Sf, 8, x, P, DX, Qd)
         # measurement vector (eq. 2.37-2.41): rows 0-8, u v w if sampled, h if sampled
@@ -319,14 +353,15 @@ def man_kernel(t, dv, gyro, ctrl, rho, tas, alpha, beta, hbaro, x0, P0, Qd, Rd,
         vdm_step_soa_nb(XT, T, u4, rk, wind, cv, pv, J, Jinv, dt, YT, VW)
         for s in range(ns):
             for i in range(3):
-                Hz[s, i] = Sf[s, 3 + i] - YT[3 + i, s]
+                Hz[s, i] = Sf[s, 3 + i] - YT[(3 + i) * NS + s]
             for i in range(3):
-                Hz[s, 3 + i] = wrap_angle_nb(Sf[s, 6 + i] - YT[6 + i, s])
+                Hz[s, 3 + i] = wrap_angle_nb(Sf[s, 6 + i] - YT[(6 + i) * NS + s])
             for i in range(3):
                 Hz[s, 6 + i] = Sf[s, 9 + i]
         if air:
             for s in range(ns):
-                _h_air_dcm(quat_to_dcm_nb(FT[6, s], FT[7, s], FT[8, s], FT[9, s]), Sf[s], wind,
+                _h_air_dcm(quat_to_dcm_nb(FT[6 * NS + s], FT[7 * NS + s], FT[8 * NS + s],
+                                          FT[9 * NS + s]), Sf[s], wind,
                            Hz[s], 9)  # fmt: skip
         if alt:
             for s in range(ns):

@@ -59,6 +59,26 @@ def aero_hat_nb(cv, pv, qbar, alpha, beta, phat, qhat, rhat, de, da, dr):
 
 
 @njit(cache=True, error_model="numpy")
+def coeff_tuple_nb(cv):
+    """The 30 coefficients (:data:`man_sim.airframe.COEFF_NAMES`) as a tuple (a value)."""
+    return (cv[0], cv[1], cv[2], cv[3], cv[4], cv[5], cv[6], cv[7], cv[8], cv[9], cv[10], cv[11],
+            cv[12], cv[13], cv[14], cv[15], cv[16], cv[17], cv[18], cv[19], cv[20], cv[21],
+            cv[22], cv[23], cv[24], cv[25], cv[26], cv[27], cv[28], cv[29])  # fmt: skip
+
+
+@njit(cache=True, error_model="numpy")
+def params_tuple_nb(pv):
+    """The 7 parameters (:data:`man_sim.airframe.PARAMS`) as a tuple."""
+    return (pv[0], pv[1], pv[2], pv[3], pv[4], pv[5], pv[6])
+
+
+@njit(cache=True, error_model="numpy")
+def mat9_nb(a):
+    """A 3×3 array as a row-major 9-tuple."""
+    return (a[0, 0], a[0, 1], a[0, 2], a[1, 0], a[1, 1], a[1, 2], a[2, 0], a[2, 1], a[2, 2])
+
+
+@njit(cache=True, error_model="numpy", inline="always")
 def aero_hat_cs_nb(cv, pv, qbar, alpha, beta, ca, sa, phat, qhat, rhat, de, da, dr):
     """:func:`aero_hat_nb` with cos α, sin α given (the VDM has them from u, w without trig)."""
     S, b, c = pv[1], pv[2], pv[3]
@@ -99,7 +119,7 @@ def aero_nb(cv, pv, V, alpha, beta, p, q, r, de, da, dr, rho):
     )
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def thrust_nb(pv, V, throttle, rho):
     """Thrust (N) along body x through the CG: ½ρ S_prop C_prop((k_motor δt)² − V²)."""
     km = pv[6] * throttle
@@ -149,12 +169,12 @@ def vdm_deriv_sc_nb(x, sr, cr, sp, cp, sy, cy, sl, cl, ctrl, rho, wind, cv, pv, 
     alpha, beta, ca, sa = air_angles_nb(u, v, w, V)
     r = deriv_given_air_nb(x[2], x[3], x[4], x[5], x[9], x[10], x[11], sr, cr, sp, cp, sy, cy,
                            sl, cl, V, alpha, beta, ca, sa, ctrl[0], ctrl[1], ctrl[2], ctrl[3],
-                           rho, cv, pv, J, Jinv)  # fmt: skip
+                           rho, cv, pv, mat9_nb(J), mat9_nb(Jinv))  # fmt: skip
     for i in range(12):
         d[i] = r[i]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def air_velocity_nb(vn, ve, vd, sr, cr, sp, cp, sy, cy, wn, we, wd):
     """Air-relative body velocity [u v w] = C_n^b (vⁿ − wⁿ) (m/s), C_b^n as euler_to_dcm_nb."""
     c00, c01, c02 = cp * cy, -cr * sy + sr * sp * cy, sr * sy + cr * sp * cy
@@ -192,11 +212,13 @@ def air_angles_near_nb(u, v, w, V, a0, ca0, sa0, b0, sb0, cb0):
     return air_angles_nb(u, v, w, V)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def deriv_given_air_nb(h, vn, ve, vd, wx, wy, wz, sr, cr, sp, cp, sy, cy, sl, cl,
                        V, alpha, beta, ca, sa, de, da, dr, thr, rho, cv, pv, J, Jinv):  # fmt: skip
     """ẋ (12-tuple) of the VDM (module docstring) once the air data V, α, β are known: the
-    libm-free rest of :func:`vdm_deriv_nb`."""
+    libm-free rest of :func:`vdm_deriv_nb`. ``J``, ``Jinv`` are row-major 9-sequences
+    (:func:`mat9_nb`); ``cv``, ``pv`` arrays or tuples. Inlined into its callers (numba
+    ``inline="always"``) so that the state-major loop over sigma points vectorises."""
     c00, c01, c02 = cp * cy, -cr * sy + sr * sp * cy, sr * sy + cr * sp * cy
     c10, c11, c12 = cp * sy, cr * cy + sr * sp * sy, -sr * cy + cr * sp * sy
     c20, c21, c22 = -sp, sr * cp, cr * cp
@@ -235,9 +257,9 @@ def deriv_given_air_nb(h, vn, ve, vd, wx, wy, wz, sr, cr, sp, cp, sy, cy, sl, cl
     br = wz - (c02 * tn + c12 * te + c22 * td)
     e = sr * bq + cr * br
     # J ω̇ = M - ω × Jω
-    h0 = J[0, 0] * wx + J[0, 1] * wy + J[0, 2] * wz
-    h1 = J[1, 0] * wx + J[1, 1] * wy + J[1, 2] * wz
-    h2 = J[2, 0] * wx + J[2, 1] * wy + J[2, 2] * wz
+    h0 = J[0] * wx + J[1] * wy + J[2] * wz
+    h1 = J[3] * wx + J[4] * wy + J[5] * wz
+    h2 = J[6] * wx + J[7] * wy + J[8] * wz
     m0 = L - (wy * h2 - wz * h1)
     m1 = M - (wz * h0 - wx * h2)
     m2 = N - (wx * h1 - wy * h0)
@@ -251,9 +273,9 @@ def deriv_given_air_nb(h, vn, ve, vd, wx, wy, wz, sr, cr, sp, cp, sy, cy, sl, cl
         bp + e * (sp / cp),  # eq. 2.29
         cr * bq - sr * br,
         e / cp,
-        Jinv[0, 0] * m0 + Jinv[0, 1] * m1 + Jinv[0, 2] * m2,
-        Jinv[1, 0] * m0 + Jinv[1, 1] * m1 + Jinv[1, 2] * m2,
-        Jinv[2, 0] * m0 + Jinv[2, 1] * m1 + Jinv[2, 2] * m2,
+        Jinv[0] * m0 + Jinv[1] * m1 + Jinv[2] * m2,
+        Jinv[3] * m0 + Jinv[4] * m1 + Jinv[5] * m2,
+        Jinv[6] * m0 + Jinv[7] * m1 + Jinv[8] * m2,
     )
 
 
@@ -298,49 +320,63 @@ def vdm_step_batch_into(X, ctrl, rho, wind, cv, pv, J, Jinv, dt, out):
     return out
 
 
+#: Sigma points of the 12-state filter (2n + 1): the fixed row length of the state-major arrays.
+NS: int = 25
+
+
 @njit(cache=True, error_model="numpy")
 def vdm_deriv_soa_nb(X, T, ctrl, rho, wind, cv, pv, J, Jinv, A, D, A0, near):
-    """:func:`vdm_deriv_sc_nb` for many states at once, laid out *state-major* so that the
-    libm calls sit in one pass of their own: ``X`` (12, ns) states, ``T`` (8, ns)
-    [sin φ, cos φ, sin θ, cos θ, sin ψ, cos ψ, sin L, cos L], ``A`` (8, ns) scratch, ``D``
-    (12, ns) receives ẋ. Three passes: air velocity, α/β (atan2/asin), the rest. Same
-    expressions as the scalar kernel, so the same numbers; with ``near`` (the midpoint of
-    :func:`vdm_step_soa_nb`) α and β come from the first evaluation's air data ``A0`` by
-    :func:`air_angles_near_nb` (equal to libm's to ~1e-16 rad, no atan2/asin calls)."""
-    ns = X.shape[1]
+    """:func:`vdm_deriv_sc_nb` for the NS = 25 sigma points at once, state-major in flat arrays
+    (element [r, s] at ``r * NS + s``): ``X`` (12·NS) states, ``T`` (8·NS) [sin φ, cos φ, sin θ,
+    cos θ, sin ψ, cos ψ, sin L, cos L], ``A`` (8·NS) scratch, ``D`` (12·NS) receives ẋ.
+
+    Three passes: air velocity, α/β (atan2/asin), the rest. The row length is a compile-time
+    constant and the coefficients are passed as tuples (values), so LLVM vectorises the first
+    and last passes over the sigma points (AVX2, 4 lanes; checked in ``tests/test_trig.py``'s
+    equality test and ``benchmarks/nav.py``'s speed): no array reference counting and no
+    run-time overlap checks in the loop. Same expressions as the scalar kernel, so the same
+    numbers; with ``near`` (the midpoint of :func:`vdm_step_soa_nb`) α and β come from the
+    first evaluation's air data ``A0`` by :func:`air_angles_near_nb` (equal to libm's to
+    ~1e-16 rad, no atan2/asin calls)."""
     wn, we, wd = wind[0], wind[1], wind[2]
-    for s in range(ns):
-        u, v, w = air_velocity_nb(X[3, s], X[4, s], X[5, s], T[0, s], T[1, s], T[2, s],
-                                  T[3, s], T[4, s], T[5, s], wn, we, wd)  # fmt: skip
-        A[0, s] = u
-        A[1, s] = v
-        A[2, s] = w
-        A[3, s] = math.sqrt(u * u + v * v + w * w)
+    for s in range(NS):
+        u, v, w = air_velocity_nb(X[3 * NS + s], X[4 * NS + s], X[5 * NS + s], T[s], T[NS + s],
+                                  T[2 * NS + s], T[3 * NS + s], T[4 * NS + s], T[5 * NS + s],
+                                  wn, we, wd)  # fmt: skip
+        A[s] = u
+        A[NS + s] = v
+        A[2 * NS + s] = w
+        A[3 * NS + s] = math.sqrt(u * u + v * v + w * w)
     if near:
         # the midpoint: α, β half a step from those of the first evaluation (A0)
-        for s in range(ns):
-            V0 = A0[3, s]
+        for s in range(NS):
+            u, v, w, V = A[s], A[NS + s], A[2 * NS + s], A[3 * NS + s]
+            V0 = A0[3 * NS + s]
             if V0 > 1e-9:
-                sb0 = A0[1, s] / V0
-                cb0 = math.sqrt(A0[0, s] * A0[0, s] + A0[2, s] * A0[2, s]) / V0
-                A[4, s], A[5, s], A[6, s], A[7, s] = air_angles_near_nb(
-                    A[0, s], A[1, s], A[2, s], A[3, s], A0[4, s], A0[6, s], A0[7, s], A0[5, s],
-                    sb0, cb0)  # fmt: skip
+                u0, w0 = A0[s], A0[2 * NS + s]
+                sb0 = A0[NS + s] / V0
+                cb0 = math.sqrt(u0 * u0 + w0 * w0) / V0
+                r = air_angles_near_nb(u, v, w, V, A0[4 * NS + s], A0[6 * NS + s],
+                                       A0[7 * NS + s], A0[5 * NS + s], sb0, cb0)  # fmt: skip
             else:
-                A[4, s], A[5, s], A[6, s], A[7, s] = air_angles_nb(A[0, s], A[1, s], A[2, s],
-                                                                   A[3, s])  # fmt: skip
+                r = air_angles_nb(u, v, w, V)
+            A[4 * NS + s], A[5 * NS + s], A[6 * NS + s], A[7 * NS + s] = r
     else:
-        for s in range(ns):
-            A[4, s], A[5, s], A[6, s], A[7, s] = air_angles_nb(A[0, s], A[1, s], A[2, s], A[3, s])
+        for s in range(NS):
+            r = air_angles_nb(A[s], A[NS + s], A[2 * NS + s], A[3 * NS + s])
+            A[4 * NS + s], A[5 * NS + s], A[6 * NS + s], A[7 * NS + s] = r
     de, da, dr, thr = ctrl[0], ctrl[1], ctrl[2], ctrl[3]
-    for s in range(ns):
-        r = deriv_given_air_nb(X[2, s], X[3, s], X[4, s], X[5, s], X[9, s], X[10, s], X[11, s],
-                               T[0, s], T[1, s], T[2, s], T[3, s], T[4, s], T[5, s], T[6, s],
-                               T[7, s], A[3, s], A[4, s], A[5, s], A[6, s], A[7, s],
-                               de, da, dr, thr, rho, cv, pv, J, Jinv)  # fmt: skip
-        D[0, s], D[1, s], D[2, s], D[3, s] = r[0], r[1], r[2], r[3]
-        D[4, s], D[5, s], D[6, s], D[7, s] = r[4], r[5], r[6], r[7]
-        D[8, s], D[9, s], D[10, s], D[11, s] = r[8], r[9], r[10], r[11]
+    cvt, pvt, Jt, Jit = coeff_tuple_nb(cv), params_tuple_nb(pv), mat9_nb(J), mat9_nb(Jinv)
+    for s in range(NS):
+        r = deriv_given_air_nb(X[2 * NS + s], X[3 * NS + s], X[4 * NS + s], X[5 * NS + s],
+                               X[9 * NS + s], X[10 * NS + s], X[11 * NS + s], T[s], T[NS + s],
+                               T[2 * NS + s], T[3 * NS + s], T[4 * NS + s], T[5 * NS + s],
+                               T[6 * NS + s], T[7 * NS + s], A[3 * NS + s], A[4 * NS + s],
+                               A[5 * NS + s], A[6 * NS + s], A[7 * NS + s],
+                               de, da, dr, thr, rho, cvt, pvt, Jt, Jit)  # fmt: skip
+        D[s], D[NS + s], D[2 * NS + s], D[3 * NS + s] = r[0], r[1], r[2], r[3]
+        D[4 * NS + s], D[5 * NS + s], D[6 * NS + s], D[7 * NS + s] = r[4], r[5], r[6], r[7]
+        D[8 * NS + s], D[9 * NS + s], D[10 * NS + s], D[11 * NS + s] = r[8], r[9], r[10], r[11]
 
 
 #: rows of T (pairs sin, cos) and the state each is of
@@ -349,45 +385,43 @@ _T_STATE = (6, 7, 8, 0)
 
 @njit(cache=True, error_model="numpy")
 def vdm_step_soa_nb(X, T, ctrl, rho, wind, cv, pv, J, Jinv, dt, OUT, W):
-    """:func:`vdm_step_sc_nb` (explicit midpoint) for many states, state-major: ``X`` (12, ns),
-    ``T`` (8, ns) their sin/cos (see :func:`vdm_deriv_soa_nb`), ``OUT`` (12, ns) the predicted
-    states (yaw wrapped), ``W`` scratch (48, ns) from :func:`vdm_soa_work`. The midpoint sin/cos
-    come from ``T`` by the angle-addition series (libm only where |Δ| > D_MAX), its α, β from
-    the first evaluation's (:func:`air_angles_near_nb`)."""
-    ns = X.shape[1]
-    D = W[0:12]
-    XM = W[12:24]
-    TM = W[24:32]
-    A0 = W[32:40]
-    A = W[40:48]
+    """:func:`vdm_step_sc_nb` (explicit midpoint) for the NS sigma points, state-major flat
+    arrays (see :func:`vdm_deriv_soa_nb`): ``X`` (12·NS), ``T`` (8·NS) their sin/cos, ``OUT``
+    (12·NS) the predicted states (yaw wrapped), ``W`` scratch from :func:`vdm_soa_work`. The
+    midpoint sin/cos come from ``T`` by the angle-addition series (libm only where
+    |Δ| > D_MAX), its α, β from the first evaluation's (:func:`air_angles_near_nb`)."""
+    D = W[0 : 12 * NS]
+    XM = W[12 * NS : 24 * NS]
+    TM = W[24 * NS : 32 * NS]
+    A0 = W[32 * NS : 40 * NS]
+    A = W[40 * NS : 48 * NS]
     vdm_deriv_soa_nb(X, T, ctrl, rho, wind, cv, pv, J, Jinv, A0, D, A0, False)
     h = 0.5 * dt
-    for i in range(12):
-        for s in range(ns):
-            XM[i, s] = X[i, s] + h * D[i, s]
+    for k in range(12 * NS):
+        XM[k] = X[k] + h * D[k]
     for c in range(4):
         j = _T_STATE[c]
-        for s in range(ns):
-            sd, cd = sincos_small_nb(XM[j, s] - X[j, s])
-            s0, c0 = T[2 * c, s], T[2 * c + 1, s]
-            TM[2 * c, s] = s0 * cd + c0 * sd
-            TM[2 * c + 1, s] = c0 * cd - s0 * sd
-        for s in range(ns):
-            if not abs(XM[j, s] - X[j, s]) <= D_MAX:
-                TM[2 * c, s] = math.sin(XM[j, s])
-                TM[2 * c + 1, s] = math.cos(XM[j, s])
+        for s in range(NS):
+            sd, cd = sincos_small_nb(XM[j * NS + s] - X[j * NS + s])
+            s0, c0 = T[2 * c * NS + s], T[(2 * c + 1) * NS + s]
+            TM[2 * c * NS + s] = s0 * cd + c0 * sd
+            TM[(2 * c + 1) * NS + s] = c0 * cd - s0 * sd
+        for s in range(NS):
+            a = XM[j * NS + s]
+            if not abs(a - X[j * NS + s]) <= D_MAX:
+                TM[2 * c * NS + s] = math.sin(a)
+                TM[(2 * c + 1) * NS + s] = math.cos(a)
     vdm_deriv_soa_nb(XM, TM, ctrl, rho, wind, cv, pv, J, Jinv, A, D, A0, True)
-    for i in range(12):
-        for s in range(ns):
-            OUT[i, s] = X[i, s] + dt * D[i, s]
-    for s in range(ns):
-        OUT[8, s] = wrap_pi_nb(OUT[8, s])
+    for k in range(12 * NS):
+        OUT[k] = X[k] + dt * D[k]
+    for s in range(NS):
+        OUT[8 * NS + s] = wrap_pi_nb(OUT[8 * NS + s])
 
 
 @njit(cache=True, error_model="numpy")
-def vdm_soa_work(ns):
-    """Scratch for :func:`vdm_step_soa_nb`: (48, ns) doubles."""
-    return np.empty((48, ns))
+def vdm_soa_work():
+    """Scratch for :func:`vdm_step_soa_nb`: 48·NS doubles."""
+    return np.empty(48 * NS)
 
 
 class VDM:
