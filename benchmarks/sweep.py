@@ -3,9 +3,10 @@
 Run: ``python benchmarks/sweep.py [--seeds K]`` (default K = 1 of the grid's 10 seeds, i.e.
 10 % of the runs). The full grid's truths are flown first, cold (into a fresh truth cache), so
 the flight phase is measured as a new machine would pay it and both timings measure the same
-filter work. Prints runs per second, the 1 → 2
-worker speed-up and the projected wall time of the full thesis grid on 2 workers, beside the
-issue's targets (full grid ≤ 5 min, speed-up ≥ 1.8×).
+filter work. The worker counts alternate over ``--rounds`` (default 2) and each keeps its best,
+because the shared host's speed drifts. Prints runs per second, the 1 → 2 worker speed-up and
+the projected wall time of the full thesis grid on 2 workers, beside the issue's targets (full
+grid ≤ 5 min, speed-up ≥ 1.8×).
 """
 
 from __future__ import annotations
@@ -27,6 +28,7 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--seeds", type=int, default=1, help="seeds of the thesis grid to run (of 10)")
     ap.add_argument("--jobs", type=int, nargs="+", default=[1, 2])
+    ap.add_argument("--rounds", type=int, default=2, help="alternating rounds, best of each")
     a = ap.parse_args()
     full, _ = load_study("thesis.yaml")
     raw = yaml.safe_load(find_study("thesis.yaml").read_text())
@@ -53,22 +55,29 @@ def main() -> None:
                                           imu_grade=["tactical"], vdm_error=[0, 5, 10, 20]))  # fmt: skip
     (tmp / "warm.yaml").write_text(yaml.safe_dump(warm))
     ws, wp = load_study(tmp / "warm.yaml")
-    rate = {}
-    for j in a.jobs:
-        sweep(ws, wp, tmp / f"warm{j}", jobs=j, verbose=0)
-        t0 = time.perf_counter()
-        sweep(st, part, tmp / f"j{j}", jobs=j, verbose=0)
-        wall = time.perf_counter() - t0
-        m = json.loads((tmp / f"j{j}" / "manifest.json").read_text())
-        runs_s, outputs_s = m["wall_runs_s"], m["wall_outputs_s"]
-        rate[j] = n_part / runs_s
-        print(f"jobs {j}: {wall:6.1f} s in all = runs {runs_s:5.1f} s ({rate[j]:5.2f} runs/s, "
-              f"{runs_s / n_part * j * 1e3:.0f} ms per run per worker) + tables/plots/report "
-              f"{outputs_s:4.1f} s + flight check/setup {wall - runs_s - outputs_s:4.1f} s")  # fmt: skip
+    rate: dict[int, float] = {}
+    outputs_s = 0.0
+    # the host's speed drifts by up to ~2x over minutes: alternate the worker counts over
+    # rounds and keep each one's best, so that the speed-up compares like with like
+    for rnd in range(a.rounds):
+        for j in a.jobs:
+            if rnd == 0:
+                sweep(ws, wp, tmp / f"warm{j}", jobs=j, verbose=0)
+            out = tmp / f"j{j}_r{rnd}"
+            t0 = time.perf_counter()
+            sweep(st, part, out, jobs=j, verbose=0)
+            wall = time.perf_counter() - t0
+            m = json.loads((out / "manifest.json").read_text())
+            runs_s, outputs_s = m["wall_runs_s"], m["wall_outputs_s"]
+            rate[j] = max(rate.get(j, 0.0), n_part / runs_s)
+            print(f"round {rnd + 1} jobs {j}: {wall:6.1f} s in all = runs {runs_s:5.1f} s "
+                  f"({n_part / runs_s:5.2f} runs/s, {runs_s / n_part * j * 1e3:.0f} ms per run "
+                  f"per worker) + tables/plots/report {outputs_s:4.1f} s")  # fmt: skip
     j1, jmax = min(a.jobs), max(a.jobs)
     if j1 != jmax:
         print(
-            f"speed-up {j1} -> {jmax} workers, runs phase: {rate[jmax] / rate[j1]:.2f}x   (target >= 1.8x)"
+            f"speed-up {j1} -> {jmax} workers, runs phase (best of {a.rounds} each): "
+            f"{rate[jmax] / rate[j1]:.2f}x   (target >= 1.8x)"
         )
     proj = n_full / rate[jmax] + fly_s + outputs_s
     print(f"flights of the full grid ({len(full.seed_list())} truths, flown cold on {max(a.jobs)} "
