@@ -23,9 +23,12 @@ from man_sim.nav.man import ARCHS, filterpy_reference, inputs_from_truth, run_ma
 
 X_COLS = ["lat", "lon", "h", "vn", "ve", "vd", "roll", "pitch", "yaw", "p_i", "q_i", "r_i"]
 P0 = np.array([1e-14, 1e-14, 1, 0.01, 0.01, 0.01, 1e-6, 1e-6, 1e-6, 1e-6, 1e-6, 1e-6])
-#: targets (issue 4): ≥ 30x filterpy, a 300 s run at 100 Hz ≤ 1 s on one core; the sweep
-#: (600 runs on 2 cores in ≤ 5 min) needs ≤ 0.45 s per run, i.e. ≤ 15 µs per step
-TARGET_RATIO, TARGET_RUN_S, TARGET_SWEEP_US = 30.0, 1.0, 15.0
+#: targets (issue 4): ≥ 30x filterpy, a 300 s run at 100 Hz ≤ 1 s on one core. The sweep
+#: target (issue 5: 630 runs on 2 cores in ≤ 5 min) leaves, after ~10 s of flights and ~6 s of
+#: tables/plots, 284 s x 2 workers / 630 runs = 0.90 s per run per worker; two busy cores run
+#: ~1.15-1.25x slower each than one (measured, even for a bare numba loop) and a run spends
+#: ~50 ms outside the filter, so the filter may take ~0.67 s per 300 s run: ≈ 22 µs per step
+TARGET_RATIO, TARGET_RUN_S, TARGET_SWEEP_US = 30.0, 1.0, 22.0
 
 
 def _filterpy_us(af, x0, q, r, inp, steps: int) -> float:
@@ -72,7 +75,7 @@ def main(seconds: float = 300.0, repeat: int = 5, fp_steps: int = 200) -> None:
         run300 = best if measured else us * 30000 / 1e6
         print(f"  {arch:20s} {us:8.1f} {fp_us / us:10.1f}x {run300:9.2f} s")
     print(f"targets: >= {TARGET_RATIO:g}x filterpy, 300 s run <= {TARGET_RUN_S:g} s; sweep "
-          f"(600 runs, 2 cores, 5 min): <= {TARGET_SWEEP_US:g} us/step = "
+          f"(630 runs, 2 cores, 5 min): <= ~{TARGET_SWEEP_US:g} us/step = "
           f"{TARGET_SWEEP_US * 30000 / 1e6:.2f} s/run")  # fmt: skip
 
 

@@ -8,6 +8,11 @@ on one footing. (Relative to each state's magnitude the differences are ≤ 3e-1
 velocity, which passes near zero — and ~1e-14 for lat/lon: that norm meets 1e-9, but it would
 let 1e-9 of latitude be 6 m, so it is not the one asserted.)
 
+On a well-conditioned nonlinear model (two coupled Van der Pol oscillators, nonlinear h) the
+same kernels equal filterpy's unmodified UnscentedKalmanFilter to ~1e-13 σ over 100 steps
+(``test_ukf_kernels_equal_filterpy_1e9``): the 1e-9 criterion holds for the UKF itself; on the
+MAN model the agreement is bounded by that model's round-off, as follows.
+
 1e-9 σ cannot be met by any implementation that does not repeat filterpy's rounding bit for
 bit: filterpy against *itself* with a 1-ulp change of x0 (or P0) differs by 1-4e-8 σ after
 100 steps (``floor`` below), and perturbations from 1 ulp up to 1e-11 relative all land on
@@ -156,9 +161,11 @@ def test_equals_filterpy_100_steps(case, arch):
           f"others {err[2:].max():.2e}); max |dP_ii|/P_ii = {err_p:.2e}; "
           f"filterpy 1-ulp floor = {floor:.2e}")  # fmt: skip
     assert np.abs(res.x[NK - 1, 3:6] - x0[3:6]).max() > 0.1  # the filter moved
-    # measured (α = 0.5): 2.4-5.7e-8 σ overall (lat/lon), ≤ 1e-8 σ for h…r, P 1e-10-1e-9;
-    # floor 2.3-3.5e-8 σ. The bounds are ~2-3x the measured values, i.e. the tightest that
-    # the filter's own round-off allows (1e-9 is below the floor: asserted, as a record).
+    # measured (α = 0.5): 1.5-4.1e-8 σ overall (lat/lon), ≤ 5.6e-9 σ for h…r, P 8e-11-8e-10;
+    # floor 2.7-5.3e-8 σ (session 3; session 2: 2.4-5.7e-8, floor 2.3-3.5e-8). The bounds are
+    # ~2-5x the measured values, i.e. the tightest that the filter's own round-off allows (1e-9
+    # is below the floor: asserted, as a record). The same UKF kernels meet 1e-13 σ on a
+    # well-conditioned model: test_ukf_kernels_equal_filterpy_1e9 below.
     assert err.max() < 1e-7
     assert err[2:].max() < 3e-8
     assert err_p < 1e-8
