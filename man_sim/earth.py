@@ -120,7 +120,7 @@ def ecef_to_geodetic_nb(x, y, z):
     return lat, lon, h
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def gravitation_ecef_nb(x, y, z):
     """J2 gravitation γ^e (m/s²) in ECEF at position (x, y, z) — JSBSim's ``GetGravityJ2``.
 
@@ -175,20 +175,12 @@ def radii_sin_nb(s):
 
 @njit(cache=True, error_model="numpy", inline="always")
 def gravity_ned_sc_nb(sl, cl, re, h):
-    """:func:`gravity_ned_nb` from sin L, cos L and RE (bit-identical: the same operations as
-    geodetic_to_ecef_nb(lat, 0, h) → gravity_ecef_nb → NED, with the lon = 0 terms dropped,
-    which are exact: cos 0 = 1, y = 0)."""
+    """:func:`gravity_ned_nb` from sin L, cos L and RE: geodetic_to_ecef_nb(lat, 0, h) →
+    :func:`gravitation_ecef_nb` plus centrifugal → NED (lon = 0 is exact: cos 0 = 1, y = 0)."""
     x = (re + h) * cl
     z = ((1.0 - E2) * re + h) * sl
-    r2 = x * x + z * z
-    r = math.sqrt(r2)
-    zr = z / r
-    ar = A_JSB / r
-    sl2 = zr * zr
-    pre = 1.5 * J2 * (ar * ar)
-    gm_r3 = GM / (r2 * r)
-    gx = -gm_r3 * (1.0 + pre * (1.0 - 5.0 * sl2)) * x + OMEGA_IE * OMEGA_IE * x
-    gz = -gm_r3 * (1.0 + pre * (3.0 - 5.0 * sl2)) * z
+    gx, _, gz = gravitation_ecef_nb(x, 0.0, z)
+    gx += OMEGA_IE * OMEGA_IE * x
     return -sl * gx + cl * gz, 0.0, -cl * gx - sl * gz
 
 

@@ -34,7 +34,6 @@ from man_sim.airframe import default_xml, load_airframe
 from man_sim.attitude import wrap_pi_nb
 from man_sim.nav.man import filterpy_reference, inputs_from_truth, run_man, tuning
 from man_sim.nav.ukf import (
-    cholesky_nb,
     cholesky_upper_nb,
     merwe_weights,
     sigma_points_nb,
@@ -108,11 +107,6 @@ def test_weights_cholesky_sigma_points():
 
     Wm, Wc, lam = merwe_weights(12)
     assert Wm.shape == (25,) and abs(Wm.sum() - 1) < 1e-9
-    A = np.array([[4.0, 2.0], [2.0, 3.0]])
-    L = np.empty((2, 2))
-    assert cholesky_nb(A, L) and np.allclose(L, np.linalg.cholesky(A), rtol=0, atol=1e-15)
-    assert not cholesky_nb(np.array([[1.0, 2.0], [2.0, 1.0]]), L)
-    assert not cholesky_nb(np.array([[np.nan, 0.0], [0.0, 1.0]]), L)
     # upper factor as scipy.linalg.cholesky (filterpy's sqrt), reading only the upper triangle
     g = np.random.default_rng(1)
     B = g.standard_normal((12, 12))
@@ -123,6 +117,7 @@ def test_weights_cholesky_sigma_points():
     Us = scipy.linalg.cholesky(A)
     assert np.abs(np.triu(U) - Us).max() < 1e-14 * np.abs(Us).max()
     assert not cholesky_upper_nb(np.array([[1.0, 2.0], [2.0, 1.0]]), 2)
+    assert not cholesky_upper_nb(np.array([[np.nan, 0.0], [0.0, 1.0]]), 2)
     # sigma points as MerweScaledSigmaPoints(…).sigma_points(x, P)
     x = g.standard_normal(12)
     for alpha in (1e-3, 0.5):

@@ -164,7 +164,7 @@ def rotation_series(a2):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _ins_body(lat, lon, h, vn, ve, vd, sl, cl, q0, q1, q2, q3,
+def ins_step_core(lat, lon, h, vn, ve, vd, sl, cl, q0, q1, q2, q3,
               dvx, dvy, dvz, dthx, dthy, dthz, dt, series):  # fmt: skip
     """The INS step of :func:`ins_step_sc`; ``series`` (a constant at each call site, folded
     away after inlining) selects the series-only helpers of :func:`ins_step_series`."""
@@ -230,7 +230,7 @@ def ins_step_sc(lat, lon, h, vn, ve, vd, sl, cl, q0, q1, q2, q3,
     rotation-vector functions of Δθ and ξ from :func:`rotation_terms`. With ``sl, cl`` the
     caller's, the sigma points of the MAN filter share them (:mod:`man_sim.nav.man`).
     """
-    return _ins_body(lat, lon, h, vn, ve, vd, sl, cl, q0, q1, q2, q3,
+    return ins_step_core(lat, lon, h, vn, ve, vd, sl, cl, q0, q1, q2, q3,
                      dvx, dvy, dvz, dthx, dthy, dthz, dt, False)  # fmt: skip
 
 
@@ -241,7 +241,7 @@ def ins_step_series(lat, lon, h, vn, ve, vd, sl, cl, q0, q1, q2, q3,
     :func:`man_sim.trig.sincos_near_series_nb`): exact to rounding when |Δθ|² <
     ROT_SERIES_MAX2 and the latitude moves < D_MAX in the step, which the caller checks
     (:func:`series_ok`). Branch- and libm-free, so a loop over sigma points vectorises."""
-    return _ins_body(lat, lon, h, vn, ve, vd, sl, cl, q0, q1, q2, q3,
+    return ins_step_core(lat, lon, h, vn, ve, vd, sl, cl, q0, q1, q2, q3,
                      dvx, dvy, dvz, dthx, dthy, dthz, dt, True)  # fmt: skip
 
 

@@ -77,7 +77,7 @@ from man_sim.attitude import (
     quat_to_dcm_nb,
     quat_to_euler_near_nb,
 )
-from man_sim.nav.ins import ins_step_sc, ins_step_series, series_ok
+from man_sim.nav.ins import ins_step_core, series_ok
 from man_sim.nav.ukf import (
     merwe_weights,
     sigma_points_nb,
@@ -222,6 +222,25 @@ def sigma_trig_nb(x, U, TR):
                 TR[2 * c * ns + n + k + 1], TR[(2 * c + 1) * ns + n + k + 1] = sm_, cm_
 
 
+@njit(cache=True, error_model="numpy", inline="always")
+def _ins_points(XT, T, TR, dvx, dvy, dvz, dt, FT, series):
+    """The INS step (eq. 2.35) of all NS sigma points, state-major (``XT``, ``T``, ``TR`` as in
+    :func:`man_kernel`) into ``FT`` (10·NS: lat lon h vN vE vD q0..q3). ``series`` must be a
+    constant at the call site: after inlining it selects the series-only step
+    (:func:`~man_sim.nav.ins.ins_step_series`: branch-free, the loop vectorises) or the guarded
+    one (:func:`~man_sim.nav.ins.ins_step_sc`)."""
+    for s in range(NS):
+        q0, q1, q2, q3 = euler_to_quat_sc_nb(TR[2 * NS + s], TR[3 * NS + s], TR[4 * NS + s],
+                                             TR[5 * NS + s], TR[6 * NS + s], TR[7 * NS + s])  # fmt: skip
+        r = ins_step_core(XT[s], XT[NS + s], XT[2 * NS + s], XT[3 * NS + s], XT[4 * NS + s],
+                          XT[5 * NS + s], T[6 * NS + s], T[7 * NS + s], q0, q1, q2, q3,
+                          dvx, dvy, dvz, XT[9 * NS + s] * dt, XT[10 * NS + s] * dt,
+                          XT[11 * NS + s] * dt, dt, series)  # fmt: skip
+        FT[s], FT[NS + s], FT[2 * NS + s], FT[3 * NS + s], FT[4 * NS + s] = r[:5]
+        FT[5 * NS + s], FT[6 * NS + s], FT[7 * NS + s], FT[8 * NS + s] = r[5:9]
+        FT[9 * NS + s] = r[9]
+
+
 @njit(cache=True, error_model="numpy")
 def man_kernel(t, dv, gyro, ctrl, rho, tas, alpha, beta, hbaro, x0, P0, Qd, Rd,
                use_air, use_alt, wind, cv, pv, J, Jinv, Wm, Wc, lam):  # fmt: skip
@@ -285,31 +304,10 @@ def man_kernel(t, dv, gyro, ctrl, rho, tas, alpha, beta, hbaro, x0, P0, Qd, Rd,
             if not series_ok(XT[9 * NS + s] * dt, XT[10 * NS + s] * dt, XT[11 * NS + s] * dt,
                              XT[3 * NS + s], dt):  # fmt: skip
                 series = False
-        dvx, dvy, dvz = dv[k, 0], dv[k, 1], dv[k, 2]
         if series:
-            for s in range(NS):
-                q0, q1, q2, q3 = euler_to_quat_sc_nb(TR[2 * NS + s], TR[3 * NS + s],
-                                                     TR[4 * NS + s], TR[5 * NS + s],
-                                                     TR[6 * NS + s], TR[7 * NS + s])  # fmt: skip
-                r = ins_step_series(XT[s], XT[NS + s], XT[2 * NS + s], XT[3 * NS + s],
-                                    XT[4 * NS + s], XT[5 * NS + s], T[6 * NS + s], T[7 * NS + s],
-                                    q0, q1, q2, q3, dvx, dvy, dvz, XT[9 * NS + s] * dt,
-                                    XT[10 * NS + s] * dt, XT[11 * NS + s] * dt, dt)  # fmt: skip
-                FT[s], FT[NS + s], FT[2 * NS + s], FT[3 * NS + s], FT[4 * NS + s] = r[:5]
-                FT[5 * NS + s], FT[6 * NS + s], FT[7 * NS + s], FT[8 * NS + s] = r[5:9]
-                FT[9 * NS + s] = r[9]
+            _ins_points(XT, T, TR, dv[k, 0], dv[k, 1], dv[k, 2], dt, FT, True)
         else:
-            for s in range(NS):
-                q0, q1, q2, q3 = euler_to_quat_sc_nb(TR[2 * NS + s], TR[3 * NS + s],
-                                                     TR[4 * NS + s], TR[5 * NS + s],
-                                                     TR[6 * NS + s], TR[7 * NS + s])  # fmt: skip
-                r = ins_step_sc(XT[s], XT[NS + s], XT[2 * NS + s], XT[3 * NS + s],
-                                XT[4 * NS + s], XT[5 * NS + s], T[6 * NS + s], T[7 * NS + s],
-                                q0, q1, q2, q3, dvx, dvy, dvz, XT[9 * NS + s] * dt,
-                                XT[10 * NS + s] * dt, XT[11 * NS + s] * dt, dt)  # fmt: skip
-                FT[s], FT[NS + s], FT[2 * NS + s], FT[3 * NS + s], FT[4 * NS + s] = r[:5]
-                FT[5 * NS + s], FT[6 * NS + s], FT[7 * NS + s], FT[8 * NS + s] = r[5:9]
-                FT[9 * NS + s] = r[9]
+            _ins_points(XT, T, TR, dv[k, 0], dv[k, 1], dv[k, 2], dt, FT, False)
         for s in range(NS):
             for i in range(6):
                 Sf[s, i] = FT[i * NS + s]

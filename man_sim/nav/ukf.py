@@ -72,30 +72,6 @@ def wrap_angle(a):
 
 
 @njit(cache=True, error_model="numpy")
-def cholesky_nb(A, L):
-    """Lower Cholesky factor of symmetric ``A`` into ``L`` (A = L Lᵀ). ``False`` if ``A`` is not
-    positive definite (a non-positive or non-finite pivot)."""
-    n = A.shape[0]
-    for j in range(n):
-        for i in range(n):
-            L[i, j] = 0.0
-    for j in range(n):
-        s = A[j, j]
-        for k in range(j):
-            s -= L[j, k] * L[j, k]
-        if not (s > 0.0) or not math.isfinite(s):
-            return False
-        d = math.sqrt(s)
-        L[j, j] = d
-        for i in range(j + 1, n):
-            s = A[i, j]
-            for k in range(j):
-                s -= L[i, k] * L[j, k]
-            L[i, j] = s / d
-    return True
-
-
-@njit(cache=True, error_model="numpy")
 def cholesky_upper_nb(U, n):
     """In place: the upper triangle of ``U[:n, :n]`` (a symmetric matrix) becomes its upper
     Cholesky factor (``UᵀU = A``, the convention of ``scipy.linalg.cholesky``); the strict
@@ -142,17 +118,24 @@ def sigma_points_nb(x, P, lam, U, out):
 
 
 @njit(cache=True, error_model="numpy")
+def weighted_mean_nb(Wm, S, m, out):
+    """``out[:m] = Σ_i Wm[i] S[i, :m]``, summed in i order as filterpy's ``dot(Wm, sigmas)``
+    (up to BLAS blocking)."""
+    for j in range(m):
+        out[j] = 0.0
+    for i in range(S.shape[0]):
+        w = Wm[i]
+        for j in range(m):
+            out[j] += w * S[i, j]
+
+
+@njit(cache=True, error_model="numpy")
 def unscented_mean_cov_nb(Wm, Wc, S, iang, xm, P, D, Qdiag):
     """Predict half of the unscented transform, in place: ``xm`` (n,) = Σ Wm S (the angle
     column ``iang`` unwrapped about S[0, iang]; ``iang < 0``: none), ``D`` (2n+1, n) = the
     residuals S − xm (angle wrapped), ``P`` (n, n) = Σ Wc D Dᵀ + diag(Qdiag) (full, symmetric)."""
     ns, n = S.shape
-    for j in range(n):
-        xm[j] = 0.0
-    for i in range(ns):
-        w = Wm[i]
-        for j in range(n):
-            xm[j] += w * S[i, j]
+    weighted_mean_nb(Wm, S, n, xm)
     if iang >= 0:
         a0 = S[0, iang]
         acc = Wm[0] * a0
@@ -205,29 +188,14 @@ def ukf_update_nb(x, P, DX, Sz, m, z, Rdiag, Wm, Wc, work, innov):
     """
     ns, n = DX.shape
     DZ, S, Uf, PT, KT, TT, zh, acc = work
-    for j in range(m):
-        zh[j] = 0.0
-    for i in range(ns):
-        w = Wm[i]
-        for j in range(m):
-            zh[j] += w * Sz[i, j]
+    weighted_mean_nb(Wm, Sz, m, zh)
     for i in range(ns):
         for j in range(m):
             DZ[i, j] = Sz[i, j] - zh[j]
-    # S = Σ Wc (dz dzᵀ) + R (upper triangle summed, mirrored: exactly symmetric)
-    for j in range(m):
-        for k in range(j, m):
-            S[j, k] = 0.0
-    for i in range(ns):
-        w = Wc[i]
-        for j in range(m):
-            dj = DZ[i, j]
-            for k in range(j, m):
-                S[j, k] += w * (dj * DZ[i, k])
+    # S = Σ Wc (dz dzᵀ) + R (exactly symmetric)
+    sym_wcov_nb(Wc, DZ, m, S)
     for j in range(m):
         S[j, j] += Rdiag[j]
-        for k in range(j + 1, m):
-            S[k, j] = S[j, k]
     # Pxzᵀ = Σ Wc (dz dxᵀ)  (filterpy's cross_variance, Wc * (dx_a dz_j))
     for j in range(m):
         for a in range(n):

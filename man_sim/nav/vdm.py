@@ -99,6 +99,15 @@ def aero_hat_cs_nb(cv, pv, qbar, alpha, beta, ca, sa, phat, qhat, rhat, de, da, 
     )
 
 
+@njit(cache=True, error_model="numpy", inline="always")
+def rate_scales_nb(pv, V):
+    """(c/(2V), b/(2V)) (s): the rate non-dimensionalisation, zero for V ≤ 0.05 m/s (JSBSim's
+    ci2vel/bi2vel are zero at rest)."""
+    if V > 0.05:
+        return pv[3] / (2.0 * V), pv[2] / (2.0 * V)
+    return 0.0, 0.0
+
+
 @njit(cache=True, error_model="numpy")
 def aero_nb(cv, pv, V, alpha, beta, p, q, r, de, da, dr, rho):
     """Aerodynamic force (X, Y, Z) N and moment (L, M, N) N·m in body axes about the CG.
@@ -107,13 +116,7 @@ def aero_nb(cv, pv, V, alpha, beta, p, q, r, de, da, dr, rho):
     V m/s, α, β rad, p, q, r rad/s relative to the air, δe, δa, δr rad, ρ kg/m³.
     Rate terms vanish for V ≤ 0.05 m/s (JSBSim's ci2vel/bi2vel are zero at rest).
     """
-    b, c = pv[2], pv[3]
-    if V > 0.05:
-        c2v = c / (2.0 * V)
-        b2v = b / (2.0 * V)
-    else:
-        c2v = 0.0
-        b2v = 0.0
+    c2v, b2v = rate_scales_nb(pv, V)
     return aero_hat_nb(
         cv, pv, 0.5 * rho * V * V, alpha, beta, b2v * p, c2v * q, b2v * r, de, da, dr
     )
@@ -235,13 +238,7 @@ def deriv_given_air_nb(h, vn, ve, vd, wx, wy, wz, sr, cr, sp, cp, sy, cy, sl, cl
     qa = wy - (c01 * wie_n + c21 * wie_d)
     ra = wz - (c02 * wie_n + c22 * wie_d)
     # aero_nb with the cos/sin of α above
-    b, c = pv[2], pv[3]
-    if V > 0.05:
-        c2v = c / (2.0 * V)
-        b2v = b / (2.0 * V)
-    else:
-        c2v = 0.0
-        b2v = 0.0
+    c2v, b2v = rate_scales_nb(pv, V)
     X, Y, Z, L, M, N = aero_hat_cs_nb(
         cv, pv, 0.5 * rho * V * V, alpha, beta, ca, sa, b2v * pa, c2v * qa, b2v * ra, de, da, dr
     )
