@@ -1,8 +1,9 @@
 # Issue 12: Morris screening (SALib) of every non-zero aerodynamic derivative of the Aerosonde
 # (+-20 %; CL_q, CD_q, CD_de, CY0, CY_p, CY_r, CY_da, Cl0 and Cn0 are 0 and cannot be scaled)
 # and five sensor / timing errors, for the full filter with an industrial IMU, 300 s outage in
-# moderate wind. D = 26 parameters, r = 10 trajectories: 10 x 27 = 270 runs (+ INS alone).
-# Tables: mu*, mu* confidence and sigma per output; a bar chart per output.
+# moderate wind. D = 26 parameters, r = 10 trajectories: 10 x 27 = 270 runs.
+# The filter is told the ranges' RMS (11.5 % coefficient error, 1.15° vane bias ...), not the draws
+# (man_sim.study.design.told). Tables: mu*, mu* confidence and sigma per output; a bar chart per output.
 name: morris
 description: Morris screening of the VDM coefficients and sensor errors (full MAN filter, industrial IMU, moderate wind, 300 s outage)
 scenarios: [racetrack_outage]

@@ -2,7 +2,8 @@
 # groups (one draw scales every member) and five sensor / timing errors, for the full filter
 # with an industrial IMU, 300 s outage in moderate wind. Thrust and mass/inertia +-10 %: the
 # thrust group scales S_prop, C_prop and k_motor together, so T changes roughly as (1+x)^4.
-# D = 13, N = 128: 128 x 15 = 1920 runs (+ INS alone).
+# D = 13, N = 128: 128 x 15 = 1920 runs. The filter is told the ranges' RMS, not the draws
+# (man_sim.study.design.told).
 name: sobol
 description: Sobol' indices of the VDM groups and sensor errors (full MAN filter, industrial IMU, moderate wind, 300 s outage)
 scenarios: [racetrack_outage]

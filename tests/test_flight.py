@@ -246,3 +246,26 @@ def test_sortie_starts_at_its_airspeed_in_steady_wind(aircraft):
     assert np.hypot(d.wn.iloc[1], d.we.iloc[1]) > 5.0  # there is a wind to start in
     assert np.abs(d.tas.to_numpy() - sc.initial.airspeed_mps).max() < 0.3
     assert np.degrees(np.abs(d.beta.to_numpy() - calm.beta.to_numpy())[:50]).max() < 0.1
+
+
+def test_truth_cache_key_follows_inputs_and_reads_the_code_once(tmp_path):
+    """The truth-cache key changes with the seed, the scenario and any byte of the aircraft's
+    folder; the flight code is hashed once per process (the code this process flies with), so
+    an edit during a running sweep cannot file an old flight under the new code's key."""
+    import shutil
+
+    from man_sim.flight import cache
+    sc, path = load_scenario("racetrack")
+    xml = sc.aircraft_xml(path)
+    k = cache.truth_key(sc, 0, xml)
+    assert cache.truth_key(sc, 0, xml) == k
+    assert cache.truth_key(sc, 1, xml) != k
+    assert cache.truth_key(sc.model_copy(update={"duration_s": sc.duration_s + 1}), 0, xml) != k
+    folder = tmp_path / xml.parent.name
+    shutil.copytree(xml.parent, folder)
+    assert cache.truth_key(sc, 0, folder / xml.name) == k  # same bytes, another place
+    with open(folder / xml.name, "a") as f:
+        f.write("\n")
+    assert cache.truth_key(sc, 0, folder / xml.name) != k
+    assert cache._code_digest.cache_info().currsize == 1
+    assert cache._code_digest() is cache._code_digest()

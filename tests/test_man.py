@@ -81,3 +81,23 @@ def test_headline_calm_air_consumer_imu():
     # NOT the thesis claim "better still": in calm air yaw is unobservable, so 300 s velocity
     # drift is ~V*yaw error (gyro bias) in every architecture; measured means 1.79 vs 1.87 m/s
     assert mean["thesis_airspeed_altimeter"] <= mean["thesis_baseline"] * 1.5
+
+
+@pytest.mark.slow
+def test_thesis_formulation_reproduces_the_imu_grades_table():
+    """Issue 10: the thesis formulation stays reproducible. The consumer row of
+    ``imu_grades_truth`` (the main job until issue 10: racetrack, calm air, exact start, GPS
+    denied from t = 0, study seed 2026, 5 seeds) was 301 / 33.3 / 21.8 m/s mean velocity drift
+    for INS alone / baseline / airspeed + altimeter (sessions 2-4 and every stop since); a
+    change to the thesis kernel, the sensor layer or the flight shows here to 3 figures."""
+    from man_sim.study.pipeline import RunKey, Settings, run_one
+
+    st = Settings(study_seed=2026)
+    want = {"ins": 301.0, "thesis_baseline": 33.3, "thesis_airspeed_altimeter": 21.8}
+    for arch, v in want.items():
+        rows = [run_one(RunKey("racetrack", s, arch, "consumer", 0.0, "calm"), st).row
+                for s in range(5)]  # fmt: skip
+        assert all(r["status"] == "ok" for r in rows)
+        mean = float(np.mean([r["vel_drift"] for r in rows]))
+        print(arch, mean)
+        assert float(f"{mean:.3g}") == v, (arch, mean)

@@ -340,6 +340,46 @@ def test_perturbation_appliers():
 GOOD = "  coeff.CL_alpha: {relative: [-0.2, 0.2]}\n"
 
 
+def test_matched_filter_is_told_the_range_statistics():
+    """A ``matched`` strapdown filter of a sampled design is tuned to the ranges' RMS, the same
+    for every sample; ``mismatched`` and grid runs are not (issue 12; the untold filter breaks
+    down, see :mod:`man_sim.study.design`)."""
+    from types import SimpleNamespace
+
+    from man_sim.study.pipeline import RunKey, Settings, expectation_for, told_sensor_config
+
+    des = dz.Design(method="morris")
+    params = dz.check(des, {
+        "coeff.CL_alpha": dz.Range(relative=(-0.2, 0.2)),
+        "group.pitch_moment": dz.Range(scale=(0.5, 1.5)),
+        "sensor.pitot.scale_factor": dz.Range(absolute=(-0.05, 0.05)),
+        "sensor.baro.bias": dz.Range(absolute=(0.0, 6.0)),
+        "imu.gyro_bias_instability": dz.Range(scale=(0.5, 2.0)),
+        "control_delay_s": dz.Range(absolute=(0.0, 0.3)),
+    }, "<test>")  # fmt: skip
+    tok = dz.design_token(des, params)
+    eps, sens = dz.told(tok)
+    assert eps == pytest.approx(100 * 0.5 / math.sqrt(3))  # the scale group: offsets ±0.5
+    assert dz.range_rms(-0.2, 0.2) == pytest.approx(0.2 / math.sqrt(3))
+    assert dict((n, x) for n, _, x in sens.values) == pytest.approx(
+        {"sensor.pitot.scale_factor": 0.05 / math.sqrt(3), "sensor.baro.bias": math.sqrt(12.0)}
+    )  # imu. and control_delay_s are not told
+    st0 = SimpleNamespace(gpsins=None)
+    cfg = {"baro": {"sigma": 0.5}}
+    for told_, want_eps, want_bias in (("matched", eps, math.sqrt(12.0)), ("mismatched", 0.0, None)):
+        st = Settings(design_json=tok, filter_told=told_)
+        for smp in (0, 7):  # every sample is told the same
+            key = RunKey("racetrack", 0, "full", "industrial", 0.0, "calm", sample=smp)
+            assert expectation_for(key, st, st0).vdm_error_pct == pytest.approx(want_eps)
+            got = told_sensor_config(key, st, cfg)
+            assert got["baro"].get("bias") == (pytest.approx(want_bias) if want_bias else None)
+            assert got["baro"]["sigma"] == 0.5
+    grid = RunKey("racetrack", 0, "full", "industrial", 5.0, "calm")
+    assert expectation_for(grid, Settings(), st0).vdm_error_pct == 5.0
+    assert told_sensor_config(grid, Settings(design_json=tok), cfg) is cfg
+
+
+
 @pytest.mark.parametrize(
     ("design", "params", "grid", "key", "words"),
     [

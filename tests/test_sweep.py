@@ -114,10 +114,36 @@ def test_study_files_shipped_validate():
 # --------------------------------------------------------------------------- determinism
 
 
+#: A sampled design on the same grid (VDM error [0]: the design samples the pitch-moment group):
+#: Morris r = 2 over 4 parameters, 2 x 5 = 10 samples per cell, 2 grades x 10 x 3 = 60 runs.
+MORRIS = """\
+design: {method: morris, trajectories: 2, levels: 4, seed: 3}
+parameters:
+  group.pitch_moment: {relative: [-0.2, 0.2]}
+  sensor.pitot.scale_factor: {absolute: [-0.05, 0.05]}
+  control_delay_s: {absolute: [0.0, 0.3]}
+  imu.gyro_bias_instability: {scale: [0.5, 2.0]}
+"""
+#: (study arguments, runs): the plain grid and the sampled design
+DESIGNS = {
+    "grid": (dict(), 10),
+    "morris": (dict(errors="[0]", extra=MORRIS), 60),
+}
+
+
+def _same_outputs(out: Path, ref: Path) -> None:
+    """Run rows bit for bit, and every table (grid tables or SALib indices) byte for byte."""
+    pd.testing.assert_frame_equal(_metrics(out), _metrics(ref), check_exact=True)
+    for f in sorted((ref / "tables").iterdir()):
+        assert (out / "tables" / f.name).read_text() == f.read_text(), f.name
+
+
 @pytest.mark.slow
-def test_same_numbers_jobs_1_2_and_dask(tmp_path):
+@pytest.mark.parametrize("kind", list(DESIGNS))
+def test_same_numbers_jobs_1_2_and_dask(tmp_path, kind):
     distributed = pytest.importorskip("distributed")
-    p = _study(tmp_path)
+    study_args, n_runs = DESIGNS[kind]
+    p = _study(tmp_path, **study_args)
     outs = {}
     for name, args in (("j1", ["--jobs", "1"]), ("j2", ["--jobs", "2"])):
         outs[name] = tmp_path / name
@@ -132,14 +158,20 @@ def test_same_numbers_jobs_1_2_and_dask(tmp_path):
     finally:
         cluster.close()
     ref = _metrics(outs["j1"])
-    assert len(ref) == 10 and (ref["status"] == "ok").all()
+    assert len(ref) == n_runs and (ref["status"] == "ok").all()
     for name in ("j2", "dask"):
-        pd.testing.assert_frame_equal(_metrics(outs[name]), ref, check_exact=True)
+        _same_outputs(outs[name], outs["j1"])
     man = json.loads((outs["dask"] / "manifest.json").read_text())
-    assert man["backend"] == "dask" and man["status"] == "finished" and man["runs_done"] == 10
+    assert man["backend"] == "dask" and man["status"] == "finished" and man["runs_done"] == n_runs
     for sub in ("tables", "plots"):
         assert any((outs["j1"] / sub).iterdir())
     assert (outs["j1"] / "report.md").is_file() and (outs["j1"] / "runs.csv").is_file()
+    if kind == "morris":  # the SALib indices were written, one row per parameter/output/arch
+        mu = pd.read_csv(outs["j1"] / "tables" / "morris.csv")
+        assert list(mu.columns[:6]) == ["parameter", "output", "architecture", "mu_star",
+                                        "mu_star_conf", "sigma"]  # fmt: skip
+        assert set(mu["parameter"]) == {"group.pitch_moment", "sensor.pitot.scale_factor",
+                                        "control_delay_s", "imu.gyro_bias_instability"}  # fmt: skip
 
 
 def test_changing_one_axis_keeps_other_streams(tmp_path):
@@ -158,8 +190,12 @@ def test_changing_one_axis_keeps_other_streams(tmp_path):
 
 
 @pytest.mark.slow
-def test_sigkill_then_resume(tmp_path):
-    p = _study(tmp_path, seeds=2, duration=30, errors="[0, 5, 10]")  # 2 x 2 x (1 + 2 x 3) = 28
+@pytest.mark.parametrize("kind", ["grid", "morris"])
+def test_sigkill_then_resume(tmp_path, kind):
+    if kind == "grid":  # 2 x 2 x (1 + 2 x 3) = 28
+        p, n = _study(tmp_path, seeds=2, duration=30, errors="[0, 5, 10]"), 28
+    else:
+        p, n = _study(tmp_path, duration=30, **DESIGNS["morris"][0]), DESIGNS["morris"][1]
     ref = tmp_path / "ref"
     assert sweep_main([str(p), "--out", str(ref), "-q", "--jobs", "2"]) == 0
     out = tmp_path / "killed"
@@ -169,22 +205,20 @@ def test_sigkill_then_resume(tmp_path):
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)  # fmt: skip
     deadline = time.time() + 120
     while time.time() < deadline:
-        n = len(list((out / "runs").glob("*.json"))) if (out / "runs").is_dir() else 0
-        if n >= 8:
+        k = len(list((out / "runs").glob("*.json"))) if (out / "runs").is_dir() else 0
+        if k >= 8:
             break
         time.sleep(0.02)
     os.killpg(proc.pid, signal.SIGKILL)
     proc.wait()
     rows = {q.name: q.stat().st_mtime_ns for q in (out / "runs").glob("*.json")}
-    assert 8 <= len(rows) < 28, f"kill came at {len(rows)} of 28 runs"
+    assert 8 <= len(rows) < n, f"kill came at {len(rows)} of {n} runs"
     assert not (out / "runs.parquet").exists()
     assert sweep_main(["--resume", str(out), "-q", "--jobs", "2"]) == 0
     after = {q.name: q.stat().st_mtime_ns for q in (out / "runs").glob("*.json")}
-    assert len(after) == 28
+    assert len(after) == n
     assert all(after[k] == v for k, v in rows.items()), "a finished run was recomputed"
-    pd.testing.assert_frame_equal(_metrics(out), _metrics(ref), check_exact=True)
-    for f in sorted((ref / "tables").iterdir()):
-        assert (out / "tables" / f.name).read_text() == f.read_text(), f.name
+    _same_outputs(out, ref)
     assert len(json.loads((out / "manifest.json").read_text())["resumes"]) == 1
 
 

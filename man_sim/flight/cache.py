@@ -9,6 +9,7 @@ invalidates the cache. Location: :func:`man_sim.paths.truth_cache_dir` (``$MAN_S
 
 from __future__ import annotations
 
+import functools
 import hashlib
 from pathlib import Path
 
@@ -26,16 +27,28 @@ def cache_dir() -> Path:
     return paths.truth_cache_dir()
 
 
+@functools.lru_cache(maxsize=1)
+def _code_digest() -> bytes:
+    """SHA-256 of the flight code, read once per process at the first key: the code this
+    process flies with. Hashing the files anew for every key would let a process that imported
+    an older version store its flights under the key of a file edited since (measured: one
+    stale truth after an edit during a sweep)."""
+    h = hashlib.sha256()
+    for p in sorted((paths.PKG / "flight").glob("*.py")) + _CODE:
+        h.update(p.name.encode())
+        h.update(p.read_bytes())
+    return h.digest()
+
+
 def truth_key(sc: Scenario, seed: int, xml: Path) -> str:
     """Content hash identifying a truth flight."""
     h = hashlib.sha256()
     h.update(sc.model_dump_json().encode())
     h.update(f"seed={int(seed)};jsbsim={jsbsim.__version__};man_sim={__version__}".encode())
-    files = sorted(p for p in Path(xml).parent.rglob("*") if p.is_file())
-    code = sorted((paths.PKG / "flight").glob("*.py")) + _CODE
-    for p in files + code:
+    for p in sorted(p for p in Path(xml).parent.rglob("*") if p.is_file()):
         h.update(p.name.encode())
         h.update(p.read_bytes())
+    h.update(_code_digest())
     return h.hexdigest()[:24]
 
 

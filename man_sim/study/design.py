@@ -35,12 +35,20 @@ Parameter names
 * ``sensor.PATH`` — a float field of :class:`man_sim.sensors.config.SensorConfig` by its path
   (``pitot.scale_factor``, ``vanes.alpha.bias_deg``, ``baro.bias``, ``gps.pos_sigma_h`` …;
   not ``imu.*`` — that is ``imu.`` below — nor the ``rate`` fields, which must divide the log
-  rate). The synthesized measurement changes; the filter's tuning does not.
+  rate). The synthesized measurement changes; a ``matched`` strapdown filter is tuned to the
+  range's RMS (:func:`told`), never to the draw; a ``mismatched`` one to the nominal.
 * ``imu.gyro_FIELD`` / ``imu.accel_FIELD`` — a :class:`man_sim.sensors.grades.SensorSpec`
   field of the cell's IMU grade: ``turn_on_bias``, ``bias_instability``, ``bias_tau``,
   ``white`` (also ``gyro_arw`` / ``accel_vrw``), ``rrw``, ``scale_factor``, ``misalignment``,
   ``quantization``. Values in SI (rad/s, m/s², s, rad/√s …). The synthesized IMU changes; the
   GPS/INS and MAN filter keep the nominal grade's tuning.
+* What the filter is told: with ``filter_told: matched`` (the default) a strapdown filter is
+  tuned to the design's error *statistics* (:func:`told`): the largest RMS relative error of
+  the ``coeff.``/``group.`` ranges as its VDM error (±0.2 → 11.5 %), and every ``sensor.``
+  parameter at its range's RMS. Untold, a ±20 % CL_alpha or a 2° vane bias drives ``full``
+  (industrial, moderate wind) to 36 and 80 m/s where INS alone reaches 24 m/s (measured):
+  the indices would rank the filter's breakdown rather than the physics. ``mismatched``
+  (told 0 %, the nominal sensors and calm air) studies that on purpose.
 * ``control_delay_s`` — time-tag error of the control surfaces the VDM sees: it gets the
   surfaces of ``t − delay`` (linear interpolation, the first value held), see
   :func:`delayed_controls`. The autopilot and the truth are unchanged.
@@ -671,6 +679,43 @@ def perturbation_for(token: str, sample_index: int) -> Perturbation:
 def samples_of(token: str) -> tuple[Design, tuple[Param, ...], np.ndarray]:
     """(design, parameters, X) of a :func:`design_token` (cached; X read-only)."""
     return _from_token(token)
+
+
+def range_rms(lo: float, hi: float) -> float:
+    """RMS of x ~ U(lo, hi): √E[x²] = √((lo² + lo·hi + hi²)/3)."""
+    return math.sqrt((lo * lo + lo * hi + hi * hi) / 3.0)
+
+
+@functools.lru_cache(maxsize=8)
+def told(token: str) -> tuple[float, Perturbation]:
+    """What a ``filter_told: matched`` strapdown filter is told of a sampled design: the error
+    *statistics* of the ranges, never a sample's draw (a Monte-Carlo filter is tuned to the
+    error distribution, not to the realisation).
+
+    Returns ``(vdm_error_pct, sensors)``:
+
+    * ``vdm_error_pct`` — the largest RMS relative error over the ``coeff.`` and ``group.``
+      parameters, in percent: ``relative`` → :func:`range_rms` (lo, hi); ``scale`` →
+      :func:`range_rms` (lo − 1, hi − 1). ``±0.2`` tells 11.5 %. The tuning applies it to every
+      coefficient term of R_force (:mod:`man_sim.nav.tuning`), so it over-counts the
+      unsampled ones: conservative. An ``absolute`` coefficient is not told (no relative scale).
+    * ``sensors`` — a :class:`Perturbation` (sample −1) with every ``sensor.`` parameter at its
+      range's RMS (``absolute``: the value; ``relative``: the offset; ``scale``: the factor), to
+      be applied with :func:`apply_sensors` to the configuration the *tuning* reads (a vane or
+      baro bias, a pitot scale factor enter R and the priors as magnitudes).
+
+    Not told: ``imu.`` (the grade's own error model keeps tuning the filter) and
+    ``control_delay_s`` (no delay term in the tuning)."""
+    _, params, _ = _from_token(token)
+    eps = 0.0
+    sens = []
+    for p in params:
+        if p.prefix in ("coeff", "group") and p.kind != "absolute":
+            off = (p.lo, p.hi) if p.kind == "relative" else (p.lo - 1.0, p.hi - 1.0)
+            eps = max(eps, range_rms(*off))
+        elif p.prefix == "sensor":
+            sens.append((p.name, p.kind, range_rms(p.lo, p.hi)))
+    return 100.0 * eps, Perturbation(-1, tuple(sens))
 
 
 # --- appliers ---------------------------------------------------------------------------------

@@ -587,7 +587,9 @@ def _airframe(key: RunKey, settings: Settings, sc, root, pert=None):
 def expectation_for(key: RunKey, settings: Settings, st: Start):
     """What the strapdown filter is told (:class:`man_sim.nav.tuning.Expectation`).
 
-    VDM error: the run's (``matched``) or 0 (``mismatched``). Wind: the scenario as the run flies
+    VDM error: the run's (``matched``) or 0 (``mismatched``); in a sampled design that perturbs
+    coefficients, ``matched`` tells the larger of the run's and the design's RMS relative error
+    (:func:`man_sim.study.design.told`). Wind: the scenario as the run flies
     it (``scenario_for``): the steady wind at the commanded height through the MIL-F-8785C shear
     law, and the Dryden σ_u, σ_w and L_u/V, L_w/V at that height (:func:`man_sim.flight.wind.
     dryden_params`); calm for ``mismatched``."""
@@ -616,7 +618,24 @@ def expectation_for(key: RunKey, settings: Settings, st: Start):
             d = dryden_params(h, w20)
             turb = (d["sig_u"], d["sig_w"])
             tau = (d["L_u"] / V, d["L_w"] / V)
-    return Expectation(key.vdm_error, steady, turb, tau, gps_start)
+    vdm = key.vdm_error
+    if key.sample is not None and settings.design_json:
+        from man_sim.study.design import told
+
+        vdm = max(vdm, told(settings.design_json)[0])
+    return Expectation(vdm, steady, turb, tau, gps_start)
+
+
+def told_sensor_config(key: RunKey, settings: Settings, cfg: dict) -> dict:
+    """The sensor configuration the strapdown *tuning* reads: ``cfg`` (the nominal one), or, for
+    a ``matched`` run of a sampled design, ``cfg`` with each ``sensor.`` parameter at its
+    range's RMS (:func:`man_sim.study.design.told`): the filter knows the error statistics the
+    design draws from, never the draw itself."""
+    if key.sample is None or not settings.design_json or settings.filter_told != "matched":
+        return cfg
+    from man_sim.study.design import apply_sensors, told
+
+    return apply_sensors(cfg, told(settings.design_json)[1], f"{key.scenario}: sensors")
 
 
 @dataclass
@@ -648,7 +667,7 @@ def strapdown_problem(key, settings, inp, st, cfg, arch, af) -> StrapdownProblem
     from man_sim.sensors import SensorConfig, resolve_grade
 
     grade = resolve_grade(key.imu_grade)
-    scfg = SensorConfig.parse(cfg, f"{key.scenario}: sensors")
+    scfg = SensorConfig.parse(told_sensor_config(key, settings, cfg), f"{key.scenario}: sensors")
     t = inp.t
     mn = float(np.linalg.norm(scfg.mag.field_ned)) or 1.0
     si = StrapdownInputs(t, inp.dv, inp.dth, inp.controls, inp.rho, inp.tas, inp.alpha, inp.beta,

@@ -1,0 +1,19 @@
+# Issue 12, correctness of the real-model analysis: a parameter the architecture cannot see must
+# get a total-order index ST whose confidence interval contains 0 (and ST < 0.02).
+# `baseline` uses neither the pitot nor the barometer (rows: VDM force + GPS), so for it the
+# pitot scale factor and the baro bias are invisible; `full` uses both, so the same parameters
+# must show up there. The pitch-moment group is seen by both (it drives the VDM's attitude).
+# Industrial IMU, 300 s outage in moderate wind, N = 32, D = 3: 32 x 5 = 160 runs per
+# architecture, 320 in all.
+name: sobol_unseen
+description: Sobol' check - parameters an architecture cannot see get ST = 0 (baseline vs full, industrial IMU, moderate wind)
+scenarios: [racetrack_outage]
+seeds: 1
+study_seed: 2026
+grid: {architecture: [baseline, full], imu_grade: [industrial], vdm_error: [0], wind: [moderate]}
+design: {method: sobol, samples: 32, second_order: false, seed: 7}
+parameters:
+  group.pitch_moment: {relative: [-0.2, 0.2]}
+  sensor.pitot.scale_factor: {absolute: [-0.05, 0.05]}
+  sensor.baro.bias: {absolute: [-5, 5]}
+outputs: {tables: [], plots: []}
