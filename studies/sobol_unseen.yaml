@@ -2,7 +2,10 @@
 # get a total-order index ST whose confidence interval contains 0 (and ST < 0.02).
 # `baseline` uses neither the pitot nor the barometer (rows: VDM force + GPS), so for it the
 # pitot scale factor and the baro bias are invisible; `full` uses both, so the same parameters
-# must show up there. The pitch-moment group is seen by both (it drives the VDM's attitude).
+# must show up there. The lift group is seen by both (it is in the VDM's specific force), so the
+# baseline outputs vary and its zero indices are estimated, not read off a constant output.
+# (A moment group would not do: in the default formulation the VDM enters through its forces
+# only, and every Cl/Cm/Cn index is exactly 0.)
 # Industrial IMU, 300 s outage in moderate wind, N = 32, D = 3: 32 x 5 = 160 runs per
 # architecture, 320 in all.
 name: sobol_unseen
@@ -13,7 +16,7 @@ study_seed: 2026
 grid: {architecture: [baseline, full], imu_grade: [industrial], vdm_error: [0], wind: [moderate]}
 design: {method: sobol, samples: 32, second_order: false, seed: 7}
 parameters:
-  group.pitch_moment: {relative: [-0.2, 0.2]}
+  group.lift: {relative: [-0.2, 0.2]}
   sensor.pitot.scale_factor: {absolute: [-0.05, 0.05]}
   sensor.baro.bias: {absolute: [-5, 5]}
 outputs: {tables: [], plots: []}
