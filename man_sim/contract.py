@@ -68,20 +68,28 @@ class Finding:
     message: str
 
 
-def _excite(fdm, n: int = 800):
-    """2 s at the FDM's rate from trim with surface and throttle excitation and turbulence
-    rates (the air-relative rates then differ from the body rates); returns the log."""
-    names = ("aero/alpha-rad", "aero/beta-rad", "aero/qbar-psf", "aero/ci2vel", "aero/bi2vel",
-             "man/aero/p-rad_sec", "man/aero/q-rad_sec", "man/aero/r-rad_sec",
-             "fcs/elevator-pos-rad", "fcs/aileron-pos-rad", "fcs/rudder-pos-rad",
-             "forces/fbx-aero-lbs", "forces/fby-aero-lbs", "forces/fbz-aero-lbs",
-             "moments/l-aero-lbsft", "moments/m-aero-lbsft", "moments/n-aero-lbsft")  # fmt: skip
+#: What :func:`excite` logs by default: air data, surfaces, aerodynamic forces and moments.
+EXCITE_LOG = ("aero/alpha-rad", "aero/beta-rad", "aero/qbar-psf", "aero/ci2vel", "aero/bi2vel",
+              "man/aero/p-rad_sec", "man/aero/q-rad_sec", "man/aero/r-rad_sec",
+              "fcs/elevator-pos-rad", "fcs/aileron-pos-rad", "fcs/rudder-pos-rad",
+              "forces/fbx-aero-lbs", "forces/fby-aero-lbs", "forces/fbz-aero-lbs",
+              "moments/l-aero-lbsft", "moments/m-aero-lbsft", "moments/n-aero-lbsft")  # fmt: skip
+
+
+def excite(fdm, names=EXCITE_LOG, n: int = 800, pulse: tuple[float, float] | None = None):
+    """``n`` steps at the FDM's rate from trim with surface and throttle excitation and
+    turbulence rates (so the air-relative rates differ from the body rates); returns the log of
+    the properties ``names`` as ``{name: array}``. Pilot offsets: elevator 0.1 sin 4t, aileron
+    0.2 sin 3t, rudder 0.15 sin(2t + 1), throttle +0.1 after 1 s; man/turb p, q, r = 0.05 sin 5t,
+    0.02 sin 6t, 0.03 cos 7t rad/s. ``pulse = (t0, t1)``: elevator 0.3 and full aileron inside
+    that window (drives surfaces into their stops)."""
     dt = fdm.get_delta_t()
     rows = []
     for k in range(n):
         t = k * dt
-        fdm["man/script/elevator-offset-norm"] = 0.1 * math.sin(4 * t)
-        fdm["man/script/aileron-offset-norm"] = 0.2 * math.sin(3 * t)
+        hit = pulse is not None and pulse[0] < t < pulse[1]
+        fdm["man/script/elevator-offset-norm"] = 0.3 if hit else 0.1 * math.sin(4 * t)
+        fdm["man/script/aileron-offset-norm"] = 1.0 if hit else 0.2 * math.sin(3 * t)
         fdm["man/script/rudder-offset-norm"] = 0.15 * math.sin(2 * t + 1)
         fdm["man/script/throttle-offset-norm"] = 0.1 if t > 1 else 0.0
         fdm["man/turb/p-rad_sec"] = 0.05 * math.sin(5 * t)
@@ -106,7 +114,7 @@ def vdm_vs_jsbsim(xml: Path, airspeed_mps: float = 25.0) -> dict[str, float]:
     fdm["ic/vt-kts"] = airspeed_mps / KT
     fdm.run_ic()
     fdm.do_trim(0)
-    L = _excite(fdm)
+    L = excite(fdm)
     af = load_airframe(xml)
     cv, pv = af.coeff_vector(), af.params_vector()
     out = np.array([

@@ -31,3 +31,28 @@ def flown(name: str, seed: int = 0, wind: str | None = None, duration: float | N
 @pytest.fixture(scope="session")
 def racetrack_truth():
     return flown("racetrack", 0)
+
+
+#: The VDM state row along a truth: position, velocity, attitude and the interval-mean rates.
+VDM_STATE_COLS = ("lat", "lon", "h", "vn", "ve", "vd", "roll", "pitch", "yaw", "p_i", "q_i", "r_i")
+
+
+def one_step_residuals(tr, af, k0: int = 100):
+    """|VDM one-step prediction − next truth state| along the truth ``tr`` from step ``k0``,
+    with the mid-interval controls and density: (velocity (n, 3) m/s, attitude (n, 3) rad)."""
+    import numpy as np
+
+    from man_sim.attitude import angle_diff
+    from man_sim.nav.vdm import VDM
+
+    d = tr.data
+    vdm = VDM(af)
+    X = d[list(VDM_STATE_COLS)].to_numpy(np.float64)
+    U = d[["de", "da", "dr", "throttle"]].to_numpy()
+    rho = d["rho"].to_numpy()
+    dv, da = [], []
+    for k in range(k0, len(d) - 1):
+        y = vdm.predict(X[k], 0.5 * (U[k] + U[k + 1]), 0.5 * (rho[k] + rho[k + 1]), tr.dt)[0]
+        dv.append(y[3:6] - X[k + 1, 3:6])
+        da.append(angle_diff(y[6:9], X[k + 1, 6:9]))
+    return np.abs(dv), np.abs(da)

@@ -14,6 +14,7 @@ import pytest
 from man_sim import AIRCRAFT_DIR, SCENARIO_DIR
 from man_sim.airframe import COEFF_NAMES, default_xml, load_airframe
 from man_sim.nav.vdm import aero_hat_nb, thrust_nb
+from tests.conftest import one_step_residuals
 
 XML = AIRCRAFT_DIR / "skywalker_x8" / "skywalker_x8.xml"
 ELEVON_LIMIT = math.radians(30.0)
@@ -130,6 +131,7 @@ def jsb_log():
     """2 s of JSBSim at 400 Hz from trim at 25 m/s with elevator/aileron/rudder doublets, a
     throttle step, turbulence rates on man/turb/* and, at 1.2-1.4 s, a full aileron pulse with
     nose-down elevator that drives the left elevon command into its 30 deg stop."""
+    from man_sim.contract import excite
     from man_sim.flight.fdm import make_fdm
 
     fdm = make_fdm(XML, 1 / 400)
@@ -138,20 +140,7 @@ def jsb_log():
     fdm["ic/vt-kts"] = 48.6
     fdm.run_ic()
     fdm.do_trim(0)
-    rows = []
-    for k in range(800):
-        t = k / 400
-        pulse = 1.2 < t < 1.4
-        fdm["man/script/elevator-offset-norm"] = 0.3 if pulse else 0.1 * math.sin(4 * t)
-        fdm["man/script/aileron-offset-norm"] = 1.0 if pulse else 0.2 * math.sin(3 * t)
-        fdm["man/script/rudder-offset-norm"] = 0.15 * math.sin(2 * t + 1)
-        fdm["man/script/throttle-offset-norm"] = 0.1 if t > 1 else 0.0
-        fdm["man/turb/p-rad_sec"] = 0.05 * math.sin(5 * t)
-        fdm["man/turb/q-rad_sec"] = 0.02 * math.sin(6 * t)
-        fdm["man/turb/r-rad_sec"] = 0.03 * math.cos(7 * t)
-        fdm.run()
-        rows.append([fdm[p] for p in _PROPS])
-    return dict(zip(_PROPS, np.asarray(rows).T, strict=True))
+    return excite(fdm, _PROPS, pulse=(1.2, 1.4))
 
 
 def test_airframe_reads_the_contract(af):
@@ -295,39 +284,10 @@ def test_prediction_consistent_with_jsbsim_sortie(af):
     average at the bank-command step (t = 13.9 s, aileron slewing 3 deg per 10 ms) costs
     ~1e-3 m/s; elsewhere the residual is ~4e-6 m/s (median)."""
     from man_sim.flight.sortie import fly
-    from man_sim.nav.vdm import VDM
 
     sc, path = _scenario("racetrack", "calm", 20.0)
     tr = fly(sc, 0, sc.aircraft_xml(path))
-    d = tr.data
-    vdm = VDM(af)
-    X = np.column_stack(
-        [
-            d[c]
-            for c in (
-                "lat",
-                "lon",
-                "h",
-                "vn",
-                "ve",
-                "vd",
-                "roll",
-                "pitch",
-                "yaw",
-                "p_i",
-                "q_i",
-                "r_i",
-            )
-        ]
-    )
-    U = d[["de", "da", "dr", "throttle"]].to_numpy()
-    rho = d["rho"].to_numpy()
-    dv, da = [], []
-    for k in range(100, len(d) - 1):
-        y = vdm.predict(X[k], 0.5 * (U[k] + U[k + 1]), 0.5 * (rho[k] + rho[k + 1]), tr.dt)[0]
-        dv.append(y[3:6] - X[k + 1, 3:6])
-        da.append(np.angle(np.exp(1j * (y[6:9] - X[k + 1, 6:9]))))
-    dv, da = np.abs(dv), np.abs(da)
+    dv, da = one_step_residuals(tr, af)
     print(f"one-step VDM vs truth: |dv| max {dv.max():.2e} m/s, |datt| max {da.max():.2e} rad")
     assert np.median(np.linalg.norm(dv, axis=1)) < 2e-5
     assert dv.max() < 2e-3  # measured 1.1e-3 (aileron step)

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 import re
 
 import numpy as np
@@ -10,6 +9,7 @@ import pytest
 
 from man_sim.airframe import default_xml, load_airframe
 from man_sim.nav.vdm import VDM, aero_hat_nb, forces_moments, thrust_nb
+from tests.conftest import one_step_residuals
 
 _PROPS = (
     "aero/alpha-rad",
@@ -42,6 +42,7 @@ _PROPS = (
 def jsb_log():
     """2 s of JSBSim at 400 Hz from trim with surface doublets, throttle steps and turbulence
     rates written to man/turb/* (so the air-relative rates differ from the body rates)."""
+    from man_sim.contract import excite
     from man_sim.flight.fdm import make_fdm
 
     fdm = make_fdm(default_xml(), 1 / 400)
@@ -50,19 +51,7 @@ def jsb_log():
     fdm["ic/vt-kts"] = 48
     fdm.run_ic()
     fdm.do_trim(0)
-    rows = []
-    for k in range(800):
-        t = k / 400
-        fdm["man/script/elevator-offset-norm"] = 0.1 * math.sin(4 * t)
-        fdm["man/script/aileron-offset-norm"] = 0.2 * math.sin(3 * t)
-        fdm["man/script/rudder-offset-norm"] = 0.15 * math.sin(2 * t + 1)
-        fdm["man/script/throttle-offset-norm"] = 0.1 if t > 1 else 0.0
-        fdm["man/turb/p-rad_sec"] = 0.05 * math.sin(5 * t)
-        fdm["man/turb/q-rad_sec"] = 0.02 * math.sin(6 * t)
-        fdm["man/turb/r-rad_sec"] = 0.03 * math.cos(7 * t)
-        fdm.run()
-        rows.append([fdm[p] for p in _PROPS])
-    return dict(zip(_PROPS, np.asarray(rows).T, strict=True))
+    return excite(fdm, _PROPS)
 
 
 def _rel(a, b):
@@ -199,36 +188,7 @@ def test_prediction_consistent_with_jsbsim_sortie():
     sc, p = load_scenario("racetrack")
     sc = sc.model_copy(update={"duration_s": 20.0})
     tr = fly(sc, 0, sc.aircraft_xml(p))
-    d = tr.data
-    vdm = VDM(load_airframe(default_xml()))
-    X = np.column_stack(
-        [
-            d[c]
-            for c in (
-                "lat",
-                "lon",
-                "h",
-                "vn",
-                "ve",
-                "vd",
-                "roll",
-                "pitch",
-                "yaw",
-                "p_i",
-                "q_i",
-                "r_i",
-            )
-        ]
-    )
-    U = d[["de", "da", "dr", "throttle"]].to_numpy()
-    rho = d["rho"].to_numpy()
-    dv, da = [], []
-    for k in range(100, len(d) - 1):
-        u = 0.5 * (U[k] + U[k + 1])
-        y = vdm.predict(X[k], u, 0.5 * (rho[k] + rho[k + 1]), tr.dt)[0]
-        dv.append(y[3:6] - X[k + 1, 3:6])
-        da.append(np.angle(np.exp(1j * (y[6:9] - X[k + 1, 6:9]))))
-    dv, da = np.abs(dv), np.abs(da)
+    dv, da = one_step_residuals(tr, load_airframe(default_xml()))
     print(f"one-step VDM vs truth: |dv| max {dv.max():.2e} m/s, |datt| max {da.max():.2e} rad")
     assert dv.max() < 1e-4, dv.max()
     # JSBSim now integrates attitude with Euler rates + Buss1 (man_sim/flight/fdm.py), the VDM
