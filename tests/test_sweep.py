@@ -189,6 +189,21 @@ def test_changing_one_axis_keeps_other_streams(tmp_path):
 # --------------------------------------------------------------------------- kill and resume
 
 
+def _sweep_until(study: Path, out: Path, jobs: int, runs: int) -> subprocess.Popen:
+    """Start ``python -m studies.sweep`` on ``study`` in its own process group and return once
+    ``runs`` runs are saved in ``out`` (or after 120 s)."""
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    proc = subprocess.Popen([sys.executable, "-m", "studies.sweep", str(study), "--out", str(out),
+                             "-q", "--jobs", str(jobs)], cwd=ROOT, env=env,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)  # fmt: skip
+    deadline = time.time() + 120
+    while time.time() < deadline:
+        if (out / "runs").is_dir() and len(list((out / "runs").glob("*.json"))) >= runs:
+            break
+        time.sleep(0.02)
+    return proc
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("kind", ["grid", "morris"])
 def test_sigkill_then_resume(tmp_path, kind):
@@ -199,16 +214,7 @@ def test_sigkill_then_resume(tmp_path, kind):
     ref = tmp_path / "ref"
     assert sweep_main([str(p), "--out", str(ref), "-q", "--jobs", "2"]) == 0
     out = tmp_path / "killed"
-    env = dict(os.environ, PYTHONPATH=str(ROOT))
-    proc = subprocess.Popen([sys.executable, "-m", "studies.sweep", str(p), "--out", str(out),
-                             "-q", "--jobs", "1"], cwd=ROOT, env=env,
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)  # fmt: skip
-    deadline = time.time() + 120
-    while time.time() < deadline:
-        k = len(list((out / "runs").glob("*.json"))) if (out / "runs").is_dir() else 0
-        if k >= 8:
-            break
-        time.sleep(0.02)
+    proc = _sweep_until(p, out, jobs=1, runs=8)
     os.killpg(proc.pid, signal.SIGKILL)
     proc.wait()
     rows = {q.name: q.stat().st_mtime_ns for q in (out / "runs").glob("*.json")}
@@ -220,6 +226,40 @@ def test_sigkill_then_resume(tmp_path, kind):
     assert all(after[k] == v for k, v in rows.items()), "a finished run was recomputed"
     _same_outputs(out, ref)
     assert len(json.loads((out / "manifest.json").read_text())["resumes"]) == 1
+
+
+def _group_members(pgid: int) -> list[int]:
+    """Live processes of process group ``pgid`` (Linux /proc)."""
+    out = []
+    for d in Path("/proc").iterdir():
+        if d.name.isdigit():
+            try:
+                fields = (d / "stat").read_text().rsplit(")", 1)[1].split()
+            except OSError:
+                continue
+            if int(fields[2]) == pgid and fields[0] != "Z":
+                out.append(int(d.name))
+    return out
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(not Path("/proc/self/stat").is_file(), reason="needs Linux /proc")
+def test_sigterm_ends_the_sweep_and_its_workers(tmp_path):
+    """SIGTERM to the sweep alone (as a batch scheduler sends it) ends it as Ctrl-C does —
+    exit status 143, manifest ``interrupted``, finished runs kept — and takes the loky workers
+    with it (they used to go on running queued runs)."""
+    p = _study(tmp_path, seeds=2, duration=30, errors="[0, 5, 10]")
+    out = tmp_path / "termed"
+    proc = _sweep_until(p, out, jobs=2, runs=4)
+    assert len(_group_members(proc.pid)) >= 2  # the sweep and its workers
+    proc.send_signal(signal.SIGTERM)
+    assert proc.wait(timeout=60) == 143
+    man = json.loads((out / "manifest.json").read_text())
+    assert man["status"] == "interrupted" and 4 <= man["runs_done"] < 28
+    deadline = time.time() + 20
+    while _group_members(proc.pid) and time.time() < deadline:
+        time.sleep(0.1)
+    assert _group_members(proc.pid) == [], "loky workers outlived the sweep"
 
 
 def test_resume_refuses_a_different_study(tmp_path, capsys):

@@ -286,6 +286,7 @@ def sweep(study: Study, study_path: Path, outdir: Path, jobs: int = 1, backend: 
                 )
     except KeyboardInterrupt:
         status = "interrupted"
+        _stop_workers(backend)
         raise
     finally:
         manifest["status"] = status
@@ -298,6 +299,21 @@ def sweep(study: Study, study_path: Path, outdir: Path, jobs: int = 1, backend: 
     manifest["wall_outputs_s"] = time.perf_counter() - t_out
     _atomic_write(manifest_path, json.dumps(manifest, indent=1).encode())
     return outdir
+
+
+def _stop_workers(backend: str) -> None:
+    """Kill the local loky workers of an interrupted sweep (Ctrl-C or SIGTERM): joblib keeps its
+    reusable executor alive, and its workers would go on running queued runs after the sweep
+    has ended. Other backends own their workers (dask, ray)."""
+    if backend != "loky":
+        return
+    import warnings
+
+    from joblib.externals.loky import get_reusable_executor
+
+    # loky warns that a worker "stopped while some jobs were given": that is the point here
+    warnings.filterwarnings("ignore", message="A worker stopped", category=UserWarning)
+    get_reusable_executor().shutdown(wait=False, kill_workers=True)
 
 
 def finish(outdir: Path, study: Study, order: list[str], manifest: dict) -> dict[str, list[Path]]:
