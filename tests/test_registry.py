@@ -43,6 +43,19 @@ def test_consider_blocks_are_the_unestimated_imu_errors():
         assert a.consider == () and a.n == 12 and a.blocks == ("nav", "rates")
 
 
+def test_accel_scale_is_a_consider_block_of_every_strapdown_filter():
+    """The lift-axis column of M_a is carried by every strapdown filter, estimated by none, and
+    frozen from t = 0 whatever the outage time; the other consider blocks from the outage."""
+    for name in registry.names("strapdown"):
+        a = registry.get(name)
+        assert "accel_scale" in a.consider
+        idx, tc = a.layout().consider_times(60.0)
+        sa = a.layout().block("accel_scale")
+        assert list(idx[np.isneginf(tc)]) == list(range(sa.start, sa.stop))
+        assert np.all(tc[~np.isneginf(tc)] == 60.0)
+        assert len(idx) == a.layout().consider_mask().sum()
+
+
 def test_full_is_everything_promised():
     """``full`` (a fixed name studies rely on) = airspeed + altimeter + bias + wind + mag."""
     f = registry.get("full")
@@ -50,7 +63,7 @@ def test_full_is_everything_promised():
         assert f.estimates(b), b
     for r in ("force", "air", "baro", "mag", "gps"):
         assert f.uses(r), r
-    assert f.consider == ()
+    assert f.consider == registry.ALWAYS_CONSIDER
     assert registry.get("baseline").consider == IMU_BLOCKS
 
 

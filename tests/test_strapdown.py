@@ -194,6 +194,11 @@ def test_derived_tuning_follows_the_error_model():
     assert t.tune[L.T_WGM_TAUH] == 0  # calm air: the wind walks
     tb = derive(base, g, SensorConfig(), wind, dt, 0.68, 400.0)
     assert tb.tune[L.T_WINDK] == pytest.approx(8.5**2 * 2 * 300 / dt + 2.1**2 * 2 * 10.5 / dt)
+    # the lift-axis column of M_a: a consider block of the grade's σ in calm air, inert (a
+    # numerical σ) for a filter told to expect turbulence
+    sa = lay.block("accel_scale")
+    np.testing.assert_allclose(t.p0[sa], [g.accel.misalignment] * 2 + [g.accel.scale_factor])
+    assert np.all(tw.p0[sa] < 1e-9) and np.all(t.q[sa] < 1e-19)
 
 
 def _ideal_run(arch, scenario="manoeuvres"):
@@ -244,6 +249,79 @@ def test_consider_blocks_are_frozen_after_the_outage():
     assert np.any(res.x[-1, :9] != x0[:9])  # the estimated states did move
 
 
+def test_always_consider_blocks_are_frozen_from_the_start():
+    """The accelerometer lift-axis block (``ALWAYS_CONSIDER``) is never updated, even before the
+    outage, while the other consider blocks are estimated until it and frozen after it; the
+    estimated states still see it (their cross-covariance with it moves)."""
+    from man_sim.nav.man import StrapdownInputs, run_strapdown
+    from man_sim.nav.tuning import Expectation, derive
+    from man_sim.sensors import SensorConfig, resolve_grade
+    from man_sim.study.pipeline import nav_inputs, sensors_for, truth_for
+
+    key = RunKey("racetrack", 0, "baseline", "consumer", 0.0, "calm")
+    st = Settings(duration_s=4)
+    _, truth, _ = truth_for(key, st)
+    inp = nav_inputs(truth, sensors_for(key, st))
+    a = registry.get("baseline")
+    lay = a.layout()
+    tun = derive(a, resolve_grade("consumer"), SensorConfig(), Expectation(gps_start=False),
+                 0.01, inp.truth9[0, 0], inp.truth9[0, 2])  # fmt: skip
+    x0 = np.zeros(a.n)
+    x0[:9] = inp.truth9[0]
+    si = StrapdownInputs(inp.t, inp.dv, inp.dth, inp.controls, inp.rho)
+    res = run_strapdown(si, "baseline", load_airframe(default_xml()), x0, tun.p0**2, tun,
+                        t_consider=2.0)  # fmt: skip
+    assert res.status == "ok"
+    sa, ba = lay.block("accel_scale"), lay.block("accel_bias")
+    assert np.all(res.x[:, sa] == 0.0)
+    np.testing.assert_allclose(res.P_diag[-1, sa], tun.p0[sa] ** 2 + (len(inp.t) - 1) * tun.q[sa],
+                               rtol=1e-9)  # fmt: skip
+    k2 = int(np.searchsorted(inp.t, 2.0))
+    assert np.any(res.x[k2 - 1, ba] != 0.0)  # estimated before the outage ...
+    assert np.all(res.x[k2:, ba] == res.x[k2, ba])  # ... frozen from it on
+    idx, tc = lay.consider_times(2.0)
+    assert set(idx[tc == -np.inf]) == set(range(sa.start, sa.stop))
+    assert np.all(tc[tc != -np.inf] == 2.0)
+
+
+def test_an_accel_scale_block_with_no_scale_error_does_not_bias_the_accel_bias():
+    """The m_a block's force-row regressor is the point's own VDM F_z, not the measured f~_z:
+    with the measured one the gain held the sample's noise, which the innovation holds too, and
+    the accel-bias estimate ran away along the block's cross-covariances (automotive IMU: to
+    50 mg). Here the IMU has a 20 mg z bias and white noise and *no* scale error, the filter is
+    told the automotive grade's (m_a σ 0.3 %): its z-bias estimate must stay within 3σ."""
+    from man_sim.nav.man import StrapdownInputs, run_strapdown
+    from man_sim.nav.tuning import Expectation, derive
+    from man_sim.sensors import SensorConfig, resolve_grade
+    from man_sim.study.pipeline import nav_inputs, sensors_for, truth_for
+
+    key = RunKey("racetrack", 0, "ins", "ideal", 0.0, "calm")
+    st = Settings(duration_s=60)
+    _, truth, _ = truth_for(key, st)
+    inp = nav_inputs(truth, sensors_for(key, st))
+    g = resolve_grade("automotive")
+    dt = 0.01
+    rng = np.random.default_rng(3)
+    b = np.array([0.0, 0.0, 0.02 * 9.80665])
+    dv = inp.dv + b * dt + g.accel.white * math.sqrt(dt) * rng.standard_normal(inp.dv.shape)
+    dv[0] = inp.dv[0]
+    a = registry.get("bias")
+    tun = derive(a, g, SensorConfig(), Expectation(gps_start=False), dt, inp.truth9[0, 0],
+                 inp.truth9[0, 2])  # fmt: skip
+    x0 = np.zeros(a.n)
+    x0[:9] = inp.truth9[0]
+    P0 = tun.p0**2
+    P0[:9] = derive(a, g, SensorConfig(), Expectation(), dt, 0.7, 100.0).p0[:9] ** 2
+    si = StrapdownInputs(inp.t, dv, inp.dth, inp.controls, inp.rho)
+    res = run_strapdown(si, "bias", load_airframe(default_xml()), x0, P0, tun)
+    assert res.status == "ok"
+    iz = a.layout().index("ba_z")
+    err = res.x[::100, iz] - b[2]
+    sig = np.sqrt(res.P_diag[::100, iz])
+    print("ba_z err (mg)", np.round(err[::10] / 9.80665e-3, 2), "3σ", np.round(3 * sig[-1] / 9.80665e-3, 2))
+    assert np.all(np.abs(err[5:]) <= 3 * sig[5:])
+
+
 def test_divergence_is_a_status():
     from man_sim.nav.man import StrapdownInputs, run_strapdown
     from man_sim.nav.tuning import Expectation, derive
@@ -290,6 +368,22 @@ def test_consistency_calm_air(grade, err):
         assert 0.33 <= nees <= 3.0
         assert np.mean([r["in3s_vel"] for r in rows]) >= 0.95
         assert np.mean([r["in3s_att"] for r in rows]) >= 0.90
+
+
+@pytest.mark.slow
+def test_bias_architecture_attitude_in_calm_air_with_a_consumer_imu():
+    """Issue 10, point 2 (was short): consumer IMU, calm air, 3 seeds — ``bias`` (accelerometer
+    bias states updated in GPS denial) ends the outage with less attitude error than INS alone,
+    and is not overconfident by orders of magnitude. Before the lift-axis block of M_a the
+    accelerometer-bias states absorbed the scale-factor error of every turn: 16.8° against INS
+    alone's 15.4° (10 seeds), NEES/state 912; with it 2.09°, 0.78 (``attitude_calm``)."""
+    ins = _rows("ins", "consumer", "calm", range(3))
+    rows = _rows("bias", "consumer", "calm", range(3))
+    a, b = np.mean([r["att_err"] for r in rows]), np.mean([r["att_err"] for r in ins])
+    nees = np.mean([r["nees"] for r in rows])
+    print("bias", round(a, 3), "ins", round(b, 3), "nees", round(nees, 2))
+    assert a <= b
+    assert nees <= 10.0
 
 
 @pytest.mark.slow

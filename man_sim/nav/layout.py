@@ -29,8 +29,10 @@ NAV = len(NAV_NAMES)
 #: Block slots in the kernel's ``lay`` vector (the offset of the block's first state, or -1).
 BLOCK_SLOTS: tuple[str, ...] = (
     "gyro_bias", "accel_bias", "gyro_scale", "wind", "baro_bias", "airspeed_scale", "rates",
+    "accel_scale",
 )  # fmt: skip
-B_GYRO_BIAS, B_ACCEL_BIAS, B_GYRO_SCALE, B_WIND, B_BARO_BIAS, B_AIRSPEED_SCALE, B_RATES = range(7)
+(B_GYRO_BIAS, B_ACCEL_BIAS, B_GYRO_SCALE, B_WIND, B_BARO_BIAS, B_AIRSPEED_SCALE, B_RATES,
+ B_ACCEL_SCALE) = range(8)  # fmt: skip
 N_SLOTS = len(BLOCK_SLOTS)
 
 # ---------------------------------------------------------------- strapdown measurement rows
@@ -62,7 +64,7 @@ TUNE_NAMES: tuple[str, ...] = (
     "r_baro",  # altimeter (m²)
     "r_mag",  # magnetometer, per axis (unit field)²
     "r_gps_lat", "r_gps_lon", "r_gps_h", "r_gps_v",  # GPS rad², rad², m², (m/s)²
-    "accel_sf_q", "accel_sf_r", "accel_sf_tau",  # accel scale/misalignment: Q, R factors, s
+    "accel_sf_q", "accel_sf_r", "accel_sf_tau",  # accel scale/misalignment off the lift axis
     "wind_sigma2_k",  # unknown wind σ²·k for architectures without wind states ((m/s)²)
     "force_gate",  # χ²(3) gate of the force rows' normalised innovation (0: no gate)
     "turb_x", "turb_y", "turb_z",  # sub-step turbulence as an equivalent wind error² ((m/s)²)

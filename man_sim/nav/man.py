@@ -130,7 +130,8 @@ def run_strapdown(inputs: StrapdownInputs, arch: str, airframe: Airframe, x0, P0
     sigma : Merwe (α, β, κ)
     p9_every : keep the 9×9 navigation block of P every this many steps (NEES)
     t_consider : time (s) from which the consider blocks are frozen: the GPS outage (−inf:
-        from the start, for a filter that never had GPS)
+        from the start, for a filter that never had GPS); the ``ALWAYS_CONSIDER`` blocks of
+        :mod:`man_sim.nav.registry` are frozen from the start whatever it is
     """
     from man_sim.nav.strapdown import strapdown_kernel
 
@@ -155,8 +156,7 @@ def run_strapdown(inputs: StrapdownInputs, arch: str, airframe: Airframe, x0, P0
         np.ascontiguousarray(tun.q, dtype=np.float64), a.layout().slots(), flags,
         np.ascontiguousarray(tun.tune, dtype=np.float64),
         np.ascontiguousarray(tun.mag_ref, dtype=np.float64), vdm.cv, vdm.pv, Wm, Wc, lam,
-        int(p9_every), np.flatnonzero(a.layout().consider_mask()).astype(np.int64),
-        float(t_consider),
+        int(p9_every), *a.layout().consider_times(t_consider), float(t_consider),
     )  # fmt: skip
     status = _STATUS[int(code)]
     t_fail = float(t[kf]) if code else math.nan

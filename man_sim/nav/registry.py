@@ -71,6 +71,11 @@ BLOCKS: dict[str, Block] = {
         Block("gyro_scale", tuple(f"mg_{i}{j}" for i in "xyz" for j in "xyz"), ("-",) * 9,
               "gyro scale-factor (diagonal) and misalignment matrix M_g, row-major "
               "(Δθ = Δθ~ − M_g Δθ~; random constant)", L.B_GYRO_SCALE),
+        Block("accel_scale", ("ma_xz", "ma_yz", "ma_zz"), ("-",) * 3,
+              "lift-axis column of the accelerometer scale-factor/misalignment matrix M_a "
+              "(f~ = (I + M_a) f + b_a; a wing's specific force lies along body z, so "
+              "Δv = Δv~ − M_a[:, z] Δv~_z; random constant, always a consider block)",
+              L.B_ACCEL_SCALE),
         Block("wind", ("wn", "we", "wd"), ("m/s",) * 3,
               "wind NED: a random walk while GPS is fused, then its GPS-phase mean plus a "
               "Gauss-Markov turbulence (outage)", L.B_WIND),
@@ -82,7 +87,13 @@ BLOCKS: dict[str, Block] = {
 }  # fmt: skip
 
 #: The IMU error blocks every strapdown filter carries (estimated or as consider states).
-IMU_BLOCKS: tuple[str, ...] = ("gyro_bias", "accel_bias", "gyro_scale")
+IMU_BLOCKS: tuple[str, ...] = ("gyro_bias", "accel_bias", "gyro_scale", "accel_scale")
+#: IMU error blocks that are consider states from t = 0 unless an architecture lists them: the
+#: accelerometer scale/misalignment, which the force row cannot tell from the accelerometer
+#: bias in level flight and which, estimated, latches on the filter's own lag in turbulence
+#: (measured). As a consider block the filter still knows it coherently: the GPS phase leaves
+#: b_a correlated with M_a g, and a turn's load factor moves the error by M_a Δf.
+ALWAYS_CONSIDER: tuple[str, ...] = ("accel_scale",)
 
 #: Measurement-row kinds and their row count, per formulation.
 ROWS: dict[str, dict[str, int]] = {
@@ -100,6 +111,17 @@ class Layout:
     n: int
     labels: tuple[str, ...]
     consider: tuple[str, ...] = ()
+
+    def consider_times(self, t_outage: float) -> tuple[np.ndarray, np.ndarray]:
+        """The kernels' consider vectors: state indices (nc,) int64 of the consider blocks and
+        the time (s) from which each is frozen — ``t_outage`` (the GPS outage; −inf for a filter
+        that never has GPS), or −inf for :data:`ALWAYS_CONSIDER` blocks."""
+        idx, tc = [], []
+        for b in self.consider:
+            s = self.block(b)
+            idx += range(s.start, s.stop)
+            tc += [-np.inf if b in ALWAYS_CONSIDER else float(t_outage)] * (s.stop - s.start)
+        return np.array(idx, dtype=np.int64), np.array(tc, dtype=np.float64)
 
     def consider_mask(self) -> np.ndarray:
         """(n,) int64, 1 for the states of consider blocks (:attr:`Architecture.consider`)."""
@@ -154,11 +176,12 @@ class Architecture:
     @property
     def consider(self) -> tuple[str, ...]:
         """Blocks the filter carries without estimating them in GPS denial: the IMU error blocks
-        (gyro and accelerometer bias, gyro scale/misalignment) a strapdown architecture does
-        not list. They are estimated while GPS is fused (as the
-        GPS/INS EKF calibrates INS alone) and become Schmidt *consider* states at the outage:
-        propagated, correlated with the estimate, never updated (Schmidt 1966; Simon 2006
-        §7.5), so the filter knows what the calibration left without estimating it."""
+        (gyro and accelerometer bias, gyro scale/misalignment, accelerometer lift-axis
+        scale/misalignment) a strapdown architecture does not list. They are estimated while
+        GPS is fused (as the GPS/INS EKF calibrates INS alone) and become Schmidt *consider*
+        states at the outage: propagated, correlated with the estimate, never updated (Schmidt
+        1966; Simon 2006 §7.5), so the filter knows what the calibration left without
+        estimating it. :data:`ALWAYS_CONSIDER` blocks are consider states from t = 0."""
         if self.formulation != "strapdown":
             return ()
         return tuple(b for b in IMU_BLOCKS if b not in self.blocks)

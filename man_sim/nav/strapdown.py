@@ -9,18 +9,19 @@ Per filter step k (interval (t[k-1], t[k]], dt), with Merwe sigma points χ of (
    Groves 2013 §5.5) driven by the IMU increments corrected with the sigma point's own error
    states (Groves eq. 4.16, 14.1: ω = ω~ − b_g, f = f~ − b_a)::
 
-       Δθ = Δθ~ − M_g Δθ~ − b_g dt,     Δv = Δv~ − b_a dt
+       Δθ = Δθ~ − M_g Δθ~ − b_g dt,     Δv = Δv~ − m_a Δv~_z − b_a dt
 
-   so the attitude is the strapdown attitude of the gyro, not of lagged rate states; biases,
-   wind and the altimeter bias are random walks, M_g and the pitot scale factor constants (their
-   Q from :mod:`man_sim.nav.tuning`).
+   so the attitude is the strapdown attitude of the gyro, not of lagged rate states (m_a is the
+   lift-axis column of the accelerometer's scale/misalignment matrix M_a: a wing's specific
+   force lies along body z); biases, wind and the altimeter bias are random walks, M_g, m_a and
+   the pitot scale factor constants (their Q from :mod:`man_sim.nav.tuning`).
 2. **Measurement model** h on the propagated χ, rows packed in :data:`~man_sim.nav.layout.
    ROW_KINDS` order, each only when its sensor has a sample this step (NaN = none):
 
    * ``force`` (every step): f~ = Δv~/dt, the mean specific force over the interval, against
      the VDM's specific force averaged over the interval's two ends (trapezoid)::
 
-         h = ½ [F_VDM(χ_{k-1}, δ_{k-1}, ρ_{k-1}) + F_VDM(χ_f, δ_k, ρ_k)]/m + b_a
+         h = F̄ + m_a F̄_z + b_a,   F̄ = ½ [F_VDM(χ_{k-1}, δ_{k-1}, ρ_{k-1}) + F_VDM(χ_f, δ_k, ρ_k)]/m
          F_VDM(χ, δ, ρ) = F(v_air^b, ω − C_n^b ω_ie^n, δ, ρ),   v_air^b = C_n^b (vⁿ − wⁿ)
 
      with F the aerodynamic + thrust force of :mod:`man_sim.nav.vdm` (the aircraft XML's own
@@ -38,12 +39,14 @@ Per filter step k (interval (t[k-1], t[k]], dt), with Merwe sigma points χ of (
 
 Consider blocks (:attr:`man_sim.nav.registry.Architecture.consider`): the IMU error blocks an
 architecture does not estimate are estimated while GPS is fused and frozen from the outage on
-(``cons``, ``t_cons``): their mean and own covariance are restored after each update, the cross
-terms updated (Schmidt-Kalman; Simon 2006 §7.5). They still drive the INS of each sigma point,
-so the filter knows the tilt/bias and heading/scale-factor correlations the GPS phase left.
+(``cons``, ``t_cons``; m_a from t = 0): their mean and own covariance are restored after each
+update, the cross terms updated (Schmidt-Kalman; Simon 2006 §7.5). They still drive the INS of
+each sigma point, so the filter knows the tilt/bias and heading/scale-factor correlations the
+GPS phase left.
 
 R per step (:mod:`man_sim.nav.tuning`): the force rows add, at the central point, the VDM
-coefficient error ε²·k·σ_c² (:func:`force_sigma_nb`), the accelerometer scale-factor term, the
+coefficient error ε²·k·σ_c² (:func:`force_sigma_nb`), the whitened accelerometer
+scale/misalignment term (its transients; the coherent lift-axis part is the m_a block), the
 sub-step turbulence and — without wind states — the unknown wind, both through the
 finite-difference wind sensitivities of the aircraft at that point (:func:`_wind_inflation`).
 
@@ -187,19 +190,21 @@ def _nis3(Hz, j, z, Rm, Wm, Wc):
 
 @njit(cache=True, error_model="numpy")
 def strapdown_kernel(t, dv, dth, ctrl, rho, tas, alpha, beta, hbaro, magb, gps, x0, P0, Qd,
-                     lay, flags, tune, magref, cv, pv, Wm, Wc, lam, dec, cons, t_cons):  # fmt: skip
+                     lay, flags, tune, magref, cv, pv, Wm, Wc, lam, dec, cons, t_cons, t_out):  # fmt: skip
     """The whole strapdown MAN run (module docstring). Returns (X, Pd, P9, INN, code, k_fail,
     n_gated); code 0 ok, 1 (n+λ)P not positive definite, 2 S not positive definite,
     3 non-finite; n_gated the force samples the innovation gate left out.
 
-    ``cons`` (nc,) state indices of the consider blocks: from ``t_cons`` (s, the GPS outage)
-    on, each update leaves their mean and their own covariance block as they were (Schmidt's
-    consider filter: the cross-covariance with the estimated states is updated as usual)."""
+    ``cons`` (nc,) state indices of the consider blocks: from ``t_cons[i]`` (s: the GPS outage,
+    or −inf) on, each update leaves the mean of state ``cons[i]`` and its own covariance with
+    the other frozen states as they were (Schmidt's consider filter: the cross-covariance with
+    the estimated states is updated as usual). ``t_out`` (s) is the GPS outage (−inf: none)."""
     N = t.shape[0]
     n = x0.shape[0]
     ns = 2 * n + 1
     ibg, iba, igs = lay[L.B_GYRO_BIAS], lay[L.B_ACCEL_BIAS], lay[L.B_GYRO_SCALE]
     iw, ibb, isf = lay[L.B_WIND], lay[L.B_BARO_BIAS], lay[L.B_AIRSPEED_SCALE]
+    ias = lay[L.B_ACCEL_SCALE]
     X = np.full((N, n), np.nan)
     Pd = np.full((N, n), np.nan)
     P9 = np.full(((N - 1) // dec + 1, 9, 9), np.nan)
@@ -235,6 +240,7 @@ def strapdown_kernel(t, dv, dth, ctrl, rho, tas, alpha, beta, hbaro, magb, gps, 
     nc = cons.shape[0]
     xc = np.empty(nc)
     Pcc = np.empty((nc, nc))
+    fr = np.empty(nc, dtype=np.int64)
     gm_on = have_wbar = False
     wbar = np.zeros(3)
     wvar = np.zeros(3)
@@ -267,6 +273,10 @@ def strapdown_kernel(t, dv, dth, ctrl, rho, tas, alpha, beta, hbaro, magb, gps, 
                 vx -= Sg[s, iba] * dt
                 vy -= Sg[s, iba + 1] * dt
                 vz -= Sg[s, iba + 2] * dt
+            if ias >= 0:  # lift-axis column of M_a: Δv −= m_a Δv~_z
+                vx -= Sg[s, ias] * e2
+                vy -= Sg[s, ias + 1] * e2
+                vz -= Sg[s, ias + 2] * e2
             la = Sg[s, L.LAT]
             if s == 0 or (s - 1) % n >= L.NAV:
                 q0, q1, q2, q3 = c0q
@@ -315,8 +325,9 @@ def strapdown_kernel(t, dv, dth, ctrl, rho, tas, alpha, beta, hbaro, magb, gps, 
                     Sf[0, L.YAW], sy0, cy0)  # fmt: skip
             for i in range(L.NAV, n):
                 Sf[s, i] = Sg[s, i]
-        # ---- Q this step: accelerometer scale/misalignment, ∝ |f − f̄|² (f̄ the part a bias
-        # absorbs; :mod:`man_sim.nav.tuning`)
+        # ---- Q this step: accelerometer scale/misalignment, whitened, ∝ |f − f̄|² (f̄ the part
+        # a bias absorbs; :mod:`man_sim.nav.tuning`): the transients at turn entry and exit
+        # (the lift-axis column's coherent part is the m_a block)
         a_bar = math.exp(-dt / tune[L.T_ASFTAU]) if k > 1 else 0.0
         ef2 = 0.0
         for i in range(3):
@@ -329,7 +340,7 @@ def strapdown_kernel(t, dv, dth, ctrl, rho, tas, alpha, beta, hbaro, magb, gps, 
         # through the outage the wind is w̄ (its estimate when GPS was lost) plus a first-order
         # Gauss-Markov deviation: w⁻ = w̄ + φ(w − w̄), φ = e^(−dt/τ), Q = σ²(1 − φ²) — linear,
         # so it is applied exactly to the points, the mean and the static covariance
-        if iw >= 0 and t[k] >= t_cons and tune[L.T_WGM_TAUH] > 0.0:
+        if iw >= 0 and t[k] >= t_out and tune[L.T_WGM_TAUH] > 0.0:
             if not gm_on:  # the deviation's variance also holds w̄'s own error
                 gm_on = True
                 for j in range(3):
@@ -403,6 +414,14 @@ def strapdown_kernel(t, dv, dth, ctrl, rho, tas, alpha, beta, hbaro, magb, gps, 
                 fx = 0.5 * (fx + FP[s, 0])
                 fy = 0.5 * (fy + FP[s, 1])
                 fz = 0.5 * (fz + FP[s, 2])
+                if ias >= 0:
+                    # m_a times the point's own F_z/m: the measured f~_z as the regressor would
+                    # make the gain depend on this sample's noise, which the innovation also
+                    # holds — a bias of the update along m_a's cross-covariances every step
+                    fzv = fz
+                    fx += Sf[s, ias] * fzv
+                    fy += Sf[s, ias + 1] * fzv
+                    fz += Sf[s, ias + 2] * fzv
                 if iba >= 0:
                     fx += Sf[s, iba]
                     fy += Sf[s, iba + 1]
@@ -483,19 +502,21 @@ def strapdown_kernel(t, dv, dth, ctrl, rho, tas, alpha, beta, hbaro, magb, gps, 
             else:
                 run_gated = 0
                 m += 3
-        frozen = nc > 0 and t[k] >= t_cons
-        if frozen:
-            for i in range(nc):
-                xc[i] = x[cons[i]]
-                for j in range(nc):
-                    Pcc[i, j] = P[cons[i], cons[j]]
+        nf = 0
+        for i in range(nc):
+            if t[k] >= t_cons[i]:
+                fr[nf] = cons[i]
+                nf += 1
+        for i in range(nf):
+            xc[i] = x[fr[i]]
+            for j in range(nf):
+                Pcc[i, j] = P[fr[i], fr[j]]
         if m > 0 and not ukf_update_blas_nb(x, P, WDT, Hz, m, z, Rm, Wm, Wc, innov):
             return X, Pd, P9, INN, 2, k, ngate
-        if frozen:
-            for i in range(nc):
-                x[cons[i]] = xc[i]
-                for j in range(nc):
-                    P[cons[i], cons[j]] = Pcc[i, j]
+        for i in range(nf):
+            x[fr[i]] = xc[i]
+            for j in range(nf):
+                P[fr[i], fr[j]] = Pcc[i, j]
         x[L.YAW] = wrap_pi_exact_nb(x[L.YAW])
         if iw >= 0 and not gm_on and tune[L.T_WMEAN_TAU] > 0.0:  # w̄: running mean (GPS phase)
             b = math.exp(-dt / tune[L.T_WMEAN_TAU]) if have_wbar else 0.0

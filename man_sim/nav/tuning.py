@@ -42,14 +42,30 @@ Everything is per filter step of ``dt`` s (variances in state/measurement units�
   - the VDM coefficient error: R_force += ε²·k_vdm·σ_c², σ_c the RSS over coefficients of each
     term's contribution to the specific force (random signs), τ_vdm = 10 s (the flight condition
     changes between legs and turns);
-  - accelerometer scale factor and misalignment (never estimated: in turbulence such states
-    latch on the filter's own lag, measured): Q_vel and R_force += (σ_s² + 2σ_m²)·k·|f − f̄|²,
-    τ = 0.5 s, f̄ a 5 s low-pass (the part a bias absorbs). This under-counts a turn (a 20 s
-    plateau of load factor that f̄ follows after ~5 s): in calm air the vertical velocity of
-    ``full`` leaves its ±3σ band in some turns (industrial: 94.5-96 % of samples inside;
-    100 % without accelerometer scale errors, measured). A two-timescale model that counts
-    turns coherently (τ = 5-10 s) contains them, but also counts the slow content of
-    turbulence and loses 25 % of horizontal accuracy in moderate wind (measured): not taken.
+  - accelerometer scale factor and misalignment, in two parts (never estimated: in turbulence
+    such states latch on the filter's own lag, measured):
+    - the *plateau*: the lift-axis column m_a = M_a[:, z] (σ_m, σ_m, σ_s) is a consider block
+      from t = 0 (:data:`man_sim.nav.registry.ALWAYS_CONSIDER`). A wing's specific force is
+      ≈ (0, 0, −n g) and a turn holds n for 20 s, which a whitened error of 0.5 s under-counts
+      and a bias state mistakes for a bias. The force row carries it as m_a F̄_z, F̄ the sigma
+      point's own VDM force: with the measured f~_z as the regressor the gain depends on the
+      sample's noise, which the innovation also holds, and the update is biased every step
+      along m_a's cross-covariances (automotive IMU: the accel-bias estimate ran to 50 mg and
+      NEES/state reached 170, even with a truth free of scale errors; measured). Consumer IMU,
+      calm air, 5 seeds, attitude error at the end / NEES per state: whitened term alone,
+      ``baseline`` 6.85° / 32.6 and ``bias`` 19.1° / 1496; with the m_a block 1.65° / 0.74 and
+      1.40° / 0.74 (a truth without accelerometer scale errors: 0.90° / 0.87 and 0.88° / 0.91).
+      **Only in calm air**: a filter told to expect turbulence gets the block at a numerical σ
+      (inert). A gust moves the measured f_z and the force residual together, and the whitened
+      turbulence term (white by assumption, correlated in truth) leaks into the estimate
+      through m_a's cross-covariances: moderate wind, 10 seeds, ``full`` tactical 0.708 m/s
+      with the block against 0.581 inert (NEES/state 1.63 against 1.03), ``baseline``
+      consumer 29.7 against 21.1 m/s (measured). There the whitened term below carries the
+      scale error, as it did before the block.
+    - the *transients* at turn entry and exit: Q_vel and R_force += (σ_s² + 2σ_m²)·k·|f − f̄|²,
+      τ = 0.5 s, f̄ a 5 s low-pass (the part a bias absorbs), on all three axes (it overlaps
+      the m_a block in z at turn entry and exit: conservative; on x and y only, consumer calm
+      attitude was 2.01° / 1.75° for ``baseline`` / ``bias`` against 1.65° / 1.40°, measured).
   - an unknown wind (architectures without wind states): R_force, R_air += Σ_j (∂h/∂w_j)²·W
     with W = σ_w²·2T_h/dt + σ_t²·2τ_t/dt (steady wind over the horizon T_h, turbulence over its
     τ), the sensitivities by finite differences at the central sigma point;
@@ -200,6 +216,9 @@ def derive(arch, grade, sensors, expect: Expectation, dt: float, lat0: float,
         m = np.full((3, 3), g.misalignment)
         np.fill_diagonal(m, g.scale_factor)
         p0[s] = m.ravel()
+    if arch.has("accel_scale") and expect.turb_sigma[0] <= 0.0:  # see the module docstring
+        s = lay.block("accel_scale")
+        p0[s] = [a.misalignment, a.misalignment, a.scale_factor]
     if arch.has("wind"):
         s = lay.block("wind")
         p0[s] = WIND_SIGMA0_GPS if expect.gps_start else max(expect.wind_sigma, 0.5)
