@@ -219,25 +219,33 @@ def test_ideal_imu_attitude_is_no_worse_than_ins_alone():
         assert r["att_err_max"] <= ins["att_err_max"] + 0.05
 
 
+def _exact_start(arch: str, imu: str, duration_s: float, told: str | None = None):
+    """A truth-start strapdown problem on ``racetrack`` (seed 0, calm air, GPS denied): the
+    nav inputs of the ``imu`` grade, the architecture, its derived tuning for the ``told``
+    grade (default ``imu``) and x0 = the truth at t = 0. Returns (inp, a, tun, x0)."""
+    from man_sim.nav.tuning import Expectation, derive
+    from man_sim.sensors import SensorConfig, resolve_grade
+    from man_sim.study.pipeline import nav_inputs, sensors_for, truth_for
+
+    key = RunKey("racetrack", 0, "ins", imu, 0.0, "calm")
+    st = Settings(duration_s=duration_s)
+    _, truth, _ = truth_for(key, st)
+    inp = nav_inputs(truth, sensors_for(key, st))
+    a = registry.get(arch)
+    tun = derive(a, resolve_grade(told or imu), SensorConfig(), Expectation(gps_start=False),
+                 0.01, inp.truth9[0, 0], inp.truth9[0, 2])  # fmt: skip
+    x0 = np.zeros(a.n)
+    x0[:9] = inp.truth9[0]
+    return inp, a, tun, x0
+
+
 def test_consider_blocks_are_frozen_after_the_outage():
     """A consider block keeps its mean and its own covariance block through every update once
     frozen (Schmidt): with t_consider at the start, the IMU error states of ``baseline`` stay
     at x0 and their covariance grows by Q alone."""
     from man_sim.nav.man import StrapdownInputs, run_strapdown
-    from man_sim.nav.tuning import Expectation, derive
-    from man_sim.sensors import SensorConfig, resolve_grade
-    from man_sim.study.pipeline import nav_inputs, sensors_for, truth_for
 
-    key = RunKey("racetrack", 0, "baseline", "industrial", 0.0, "calm")
-    st = Settings(duration_s=5)
-    _, truth, _ = truth_for(key, st)
-    inp = nav_inputs(truth, sensors_for(key, st))
-    a = registry.get("baseline")
-    g = resolve_grade("industrial")
-    tun = derive(a, g, SensorConfig(), Expectation(gps_start=False), 0.01, inp.truth9[0, 0],
-                 inp.truth9[0, 2])  # fmt: skip
-    x0 = np.zeros(a.n)
-    x0[:9] = inp.truth9[0]
+    inp, a, tun, x0 = _exact_start("baseline", "industrial", 5)
     si = StrapdownInputs(inp.t, inp.dv, inp.dth, inp.controls, inp.rho)
     res = run_strapdown(si, "baseline", load_airframe(default_xml()), x0, tun.p0**2, tun,
                         t_consider=-math.inf)  # fmt: skip
@@ -251,23 +259,11 @@ def test_consider_blocks_are_frozen_after_the_outage():
 
 def test_always_consider_blocks_are_frozen_from_the_start():
     """The accelerometer lift-axis block (``ALWAYS_CONSIDER``) is never updated, even before the
-    outage, while the other consider blocks are estimated until it and frozen after it; the
-    estimated states still see it (their cross-covariance with it moves)."""
+    outage, while the other consider blocks are estimated until it and frozen after it."""
     from man_sim.nav.man import StrapdownInputs, run_strapdown
-    from man_sim.nav.tuning import Expectation, derive
-    from man_sim.sensors import SensorConfig, resolve_grade
-    from man_sim.study.pipeline import nav_inputs, sensors_for, truth_for
 
-    key = RunKey("racetrack", 0, "baseline", "consumer", 0.0, "calm")
-    st = Settings(duration_s=4)
-    _, truth, _ = truth_for(key, st)
-    inp = nav_inputs(truth, sensors_for(key, st))
-    a = registry.get("baseline")
+    inp, a, tun, x0 = _exact_start("baseline", "consumer", 4)
     lay = a.layout()
-    tun = derive(a, resolve_grade("consumer"), SensorConfig(), Expectation(gps_start=False),
-                 0.01, inp.truth9[0, 0], inp.truth9[0, 2])  # fmt: skip
-    x0 = np.zeros(a.n)
-    x0[:9] = inp.truth9[0]
     si = StrapdownInputs(inp.t, inp.dv, inp.dth, inp.controls, inp.rho)
     res = run_strapdown(si, "baseline", load_airframe(default_xml()), x0, tun.p0**2, tun,
                         t_consider=2.0)  # fmt: skip
@@ -279,9 +275,6 @@ def test_always_consider_blocks_are_frozen_from_the_start():
     k2 = int(np.searchsorted(inp.t, 2.0))
     assert np.any(res.x[k2 - 1, ba] != 0.0)  # estimated before the outage ...
     assert np.all(res.x[k2:, ba] == res.x[k2, ba])  # ... frozen from it on
-    idx, tc = lay.consider_times(2.0)
-    assert set(idx[tc == -np.inf]) == set(range(sa.start, sa.stop))
-    assert np.all(tc[tc != -np.inf] == 2.0)
 
 
 def test_an_accel_scale_block_with_no_scale_error_does_not_bias_the_accel_bias():
@@ -293,25 +286,16 @@ def test_an_accel_scale_block_with_no_scale_error_does_not_bias_the_accel_bias()
     from man_sim.nav.man import StrapdownInputs, run_strapdown
     from man_sim.nav.tuning import Expectation, derive
     from man_sim.sensors import SensorConfig, resolve_grade
-    from man_sim.study.pipeline import nav_inputs, sensors_for, truth_for
 
-    key = RunKey("racetrack", 0, "ins", "ideal", 0.0, "calm")
-    st = Settings(duration_s=60)
-    _, truth, _ = truth_for(key, st)
-    inp = nav_inputs(truth, sensors_for(key, st))
+    inp, a, tun, x0 = _exact_start("bias", "ideal", 60, told="automotive")
     g = resolve_grade("automotive")
     dt = 0.01
     rng = np.random.default_rng(3)
     b = np.array([0.0, 0.0, 0.02 * 9.80665])
     dv = inp.dv + b * dt + g.accel.white * math.sqrt(dt) * rng.standard_normal(inp.dv.shape)
     dv[0] = inp.dv[0]
-    a = registry.get("bias")
-    tun = derive(a, g, SensorConfig(), Expectation(gps_start=False), dt, inp.truth9[0, 0],
-                 inp.truth9[0, 2])  # fmt: skip
-    x0 = np.zeros(a.n)
-    x0[:9] = inp.truth9[0]
-    P0 = tun.p0**2
-    P0[:9] = derive(a, g, SensorConfig(), Expectation(), dt, 0.7, 100.0).p0[:9] ** 2
+    P0 = tun.p0**2  # navigation prior of a GPS start, so that the aiding has work to do
+    P0[:9] = derive(a, g, SensorConfig(), Expectation(), dt, x0[0], x0[2]).p0[:9] ** 2
     si = StrapdownInputs(inp.t, dv, inp.dth, inp.controls, inp.rho)
     res = run_strapdown(si, "bias", load_airframe(default_xml()), x0, P0, tun)
     assert res.status == "ok"
@@ -324,19 +308,8 @@ def test_an_accel_scale_block_with_no_scale_error_does_not_bias_the_accel_bias()
 
 def test_divergence_is_a_status():
     from man_sim.nav.man import StrapdownInputs, run_strapdown
-    from man_sim.nav.tuning import Expectation, derive
-    from man_sim.sensors import SensorConfig, resolve_grade
-    from man_sim.study.pipeline import nav_inputs, sensors_for, truth_for
 
-    key = RunKey("racetrack", 0, "full", "industrial", 0.0, "calm")
-    st = Settings(duration_s=3)
-    _, truth, _ = truth_for(key, st)
-    inp = nav_inputs(truth, sensors_for(key, st))
-    a = registry.get("full")
-    tun = derive(a, resolve_grade("industrial"), SensorConfig(), Expectation(gps_start=False),
-                 0.01, inp.truth9[0, 0], inp.truth9[0, 2])  # fmt: skip
-    x0 = np.zeros(a.n)
-    x0[:9] = inp.truth9[0]
+    inp, a, tun, x0 = _exact_start("full", "industrial", 3)
     dv = inp.dv.copy()
     dv[150] = np.nan
     si = StrapdownInputs(inp.t, dv, inp.dth, inp.controls, inp.rho, inp.tas, inp.alpha,

@@ -415,13 +415,12 @@ def strapdown_kernel(t, dv, dth, ctrl, rho, tas, alpha, beta, hbaro, magb, gps, 
                 fy = 0.5 * (fy + FP[s, 1])
                 fz = 0.5 * (fz + FP[s, 2])
                 if ias >= 0:
-                    # m_a times the point's own F_z/m: the measured f~_z as the regressor would
-                    # make the gain depend on this sample's noise, which the innovation also
-                    # holds — a bias of the update along m_a's cross-covariances every step
-                    fzv = fz
-                    fx += Sf[s, ias] * fzv
-                    fy += Sf[s, ias + 1] * fzv
-                    fz += Sf[s, ias + 2] * fzv
+                    # m_a times the point's own F̄_z (fz, updated last): the measured f~_z as
+                    # the regressor would make the gain depend on this sample's noise, which
+                    # the innovation also holds — a bias along m_a's cross-covariances
+                    fx += Sf[s, ias] * fz
+                    fy += Sf[s, ias + 1] * fz
+                    fz += Sf[s, ias + 2] * fz
                 if iba >= 0:
                     fx += Sf[s, iba]
                     fy += Sf[s, iba + 1]
