@@ -55,6 +55,36 @@ def test_gps_outage_starts_from_gps_ins():
         assert m["t_start"] == pytest.approx(60.0)
 
 
+def test_the_strapdown_filters_see_gps_only_before_an_outage(monkeypatch):
+    """The scenario contract (:class:`man_sim.flight.scenario.Gps`): a sortie without an
+    outage is GPS-denied from t = 0 for the MAN filter, as for INS alone and the thesis
+    filters. The strapdown filters then fuse the force rows and no GPS sample at all; with an
+    outage, GPS samples before it and none after. (They used to fuse the no-outage sortie's GPS
+    throughout, which made those runs GPS/INS: 0.12 m/s after 300 s with a consumer IMU.)"""
+    import man_sim.study.pipeline as pl
+    from man_sim.nav import layout as L
+
+    got = {}
+    run0 = pl.StrapdownProblem.run
+
+    def run(self):
+        got["r"] = run0(self)
+        return got["r"]
+
+    monkeypatch.setattr(pl.StrapdownProblem, "run", run)
+    gps = slice(L.M_GPS, L.M_GPS + 6)
+    key = RunKey("racetrack", 0, "baseline", "industrial", 0.0, "calm")
+    assert run_one(key, Settings(duration_s=20.0)).row["status"] == "ok"
+    inn = got["r"].innov
+    assert np.isfinite(inn[1:, L.M_FORCE]).mean() > 0.9
+    assert not np.isfinite(inn[:, gps]).any()
+    key = RunKey("racetrack_outage", 0, "baseline", "industrial", 0.0, "calm")
+    assert run_one(key, Settings(duration_s=80.0)).row["status"] == "ok"
+    r = got["r"]
+    used = np.isfinite(r.innov[:, L.M_GPS])
+    assert used[r.t < 60.0].sum() >= 250 and not used[r.t >= 60.0 + 1e-6].any()
+
+
 @pytest.mark.slow
 def test_drift_grows_with_vdm_error():
     """Tactical IMU, calm air, 3 seeds: the mean 300 s velocity and altitude drift grow with

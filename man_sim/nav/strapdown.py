@@ -34,7 +34,8 @@ Per filter step k (interval (t[k-1], t[k]], dt), with Merwe sigma points χ of (
      interval) is left out, at most :data:`GATE_RUN` steps in a row.
    * ``air``: pitot V~ = (1 + s) V, vanes α, β of v_air^b (thesis eq. 2.38-2.40 in its
      measured coordinates, so the noise is diagonal);
-   * ``baro``: h + b_baro (thesis eq. 2.41); ``mag``: C_n^b mⁿ/|mⁿ|; ``gps``: lat, lon, h, vⁿ.
+   * ``baro``: h + b_baro (thesis eq. 2.41); ``mag``: C_n^b mⁿ/|mⁿ|; ``gps``: lat, lon, h, vⁿ
+     (before the outage only; none on a sortie without one, GPS-denied from t = 0).
 3. The unscented update of :mod:`man_sim.nav.ukf` (filterpy's algorithm), yaw wrapped.
 
 Consider blocks (:attr:`man_sim.nav.registry.Architecture.consider`): the IMU error blocks an

@@ -670,8 +670,14 @@ def strapdown_problem(key, settings, inp, st, cfg, arch, af) -> StrapdownProblem
     scfg = SensorConfig.parse(told_sensor_config(key, settings, cfg), f"{key.scenario}: sensors")
     t = inp.t
     mn = float(np.linalg.norm(scfg.mag.field_ned)) or 1.0
+    # a sortie without a GPS outage is GPS-denied from t = 0 for every filter (the scenario
+    # contract, :class:`man_sim.flight.scenario.Gps`; the thesis' set-up, as for INS alone and
+    # the thesis filters): the GPS rows see no sample. (They used to see the whole sortie's,
+    # which made the strapdown rows of no-outage studies GPS/INS results: 0.12 m/s, 0.16 m
+    # after 300 s with a consumer IMU, next to INS alone's 244 m/s.)
+    gps = inp.gps if st.gpsins is not None else np.full_like(inp.gps, np.nan)
     si = StrapdownInputs(t, inp.dv, inp.dth, inp.controls, inp.rho, inp.tas, inp.alpha, inp.beta,
-                         inp.h, inp.mag / mn, inp.gps)  # fmt: skip
+                         inp.h, inp.mag / mn, gps)  # fmt: skip
     expect = expectation_for(key, settings, st)
     dt = float(np.median(np.diff(t)))
     x0 = np.zeros(arch.n)
