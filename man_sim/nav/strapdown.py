@@ -38,6 +38,21 @@ Per filter step k (interval (t[k-1], t[k]], dt), with Merwe sigma points χ of (
      (before the outage only; none on a sortie without one, GPS-denied from t = 0).
 3. The unscented update of :mod:`man_sim.nav.ukf` (filterpy's algorithm), yaw wrapped.
 
+**Heading frame.** Inside the kernel the horizontal ground velocity and the wind are carried in
+the heading frame, v_h = R_z(−ψ) vⁿ and w_h = R_z(−ψ) wⁿ (forward-level, right-level). Each
+point's INS and rows convert to NED with the point's own yaw, and the outputs (X, Pd, P9) are
+taken back to NED (covariance by J P Jᵀ, J = ∂(vⁿ, wⁿ)/∂(v_h, w_h, ψ), :func:`_rotate_pairs`).
+Why: rotating attitude, velocity and wind together about the vertical changes no force, air or
+baro row and is an exact INS solution, so these rows hold no heading information of their own.
+With NED states, a yaw sigma point moves the velocity along the linear generator v + δ(k×v),
+which at 2.74 σ_ψ ≈ 30° is not a rotation (|v| +5 %, lift +10 %), and the filter took false
+heading information from the force rows. Measured with NED states:
+- σ_ψ 3–4° against yaw errors of 18–32° (GPS-denied `baseline`, industrial IMU);
+- a turn-direction yaw drift of `wind` in turbulence, 5.71° against INS alone's 5.34°
+  (automotive).
+In the heading frame a yaw point is a rigid rotation, and these rows no longer depend on ψ. The
+wind then turns with the yaw, so it is a dynamic block of the predict.
+
 Consider blocks (:attr:`man_sim.nav.registry.Architecture.consider`): the IMU error blocks an
 architecture does not estimate are estimated while GPS is fused and frozen from the outage on
 (``cons``, ``t_cons``; m_a from t = 0): their mean and own covariance are restored after each
@@ -189,6 +204,49 @@ def _nis3(Hz, j, z, Rm, Wm, Wc):
     return q / det
 
 
+@njit(cache=True, error_model="numpy", inline="always")
+def _to_ned(hx, hy, psi):
+    """NED (north, east) components of a horizontal vector given in the heading frame
+    (forward-level, right-level) of heading ψ: (x_N, x_E) = R_z(ψ) (x_h, y_h)."""
+    c, s = math.cos(psi), math.sin(psi)
+    return c * hx - s * hy, s * hx + c * hy
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _to_heading(xn, xe, psi):
+    """Heading-frame components of a horizontal NED vector: R_z(−ψ) (x_N, x_E)."""
+    c, s = math.cos(psi), math.sin(psi)
+    return c * xn + s * xe, -s * xn + c * xe
+
+
+@njit(cache=True, error_model="numpy")
+def _rotate_pairs(P, x, iw, to_ned):
+    """P ← J P Jᵀ in place for the change of coordinates of the velocity pair (v_N, v_E) and,
+    with ``iw`` ≥ 0, the wind pair, between the heading frame and NED at the yaw x[YAW]
+    (``to_ned``: x holds heading-frame pairs, P becomes the NED covariance; else x holds NED
+    pairs and P becomes the heading-frame one). J is the identity but, per pair a,
+    rows a, a+1: [R, ∂/∂ψ] — R = R_z(±ψ) and the yaw column ∂(pair)/∂ψ = (−y, x) of the
+    *output* pair (x, y) (d/dψ R_z(ψ) h = k × (R_z(ψ) h); d/dψ R_z(−ψ) n = −k × (R_z(−ψ) n))."""
+    n = x.shape[0]
+    c, s = math.cos(x[L.YAW]), math.sin(x[L.YAW])
+    if not to_ned:
+        s = -s
+    pairs = (L.VN, iw) if iw >= 0 else (L.VN, -1)
+    for a in pairs:
+        if a < 0:
+            continue
+        ox, oy = c * x[a] - s * x[a + 1], s * x[a] + c * x[a + 1]  # the output pair
+        gx, gy = (-oy, ox) if to_ned else (oy, -ox)
+        for j in range(n):  # rows: M = J P
+            p0, p1, py = P[a, j], P[a + 1, j], P[L.YAW, j]
+            P[a, j] = c * p0 - s * p1 + gx * py
+            P[a + 1, j] = s * p0 + c * p1 + gy * py
+        for j in range(n):  # columns: M Jᵀ
+            p0, p1, py = P[j, a], P[j, a + 1], P[j, L.YAW]
+            P[j, a] = c * p0 - s * p1 + gx * py
+            P[j, a + 1] = s * p0 + c * p1 + gy * py
+
+
 @njit(cache=True, error_model="numpy")
 def strapdown_kernel(t, dv, dth, ctrl, rho, tas, alpha, beta, hbaro, magb, gps, x0, P0, Qd,
                      lay, flags, tune, magref, cv, pv, Wm, Wc, lam, dec, cons, t_cons, t_out):  # fmt: skip
@@ -218,6 +276,13 @@ def strapdown_kernel(t, dv, dth, ctrl, rho, tas, alpha, beta, hbaro, magb, gps, 
     for i in range(9):
         for j in range(9):
             P9[0, i, j] = P[i, j]
+    # the filter carries the horizontal velocity and wind in the heading frame (module docstring)
+    _rotate_pairs(P, x, iw, False)
+    x[L.VN], x[L.VE] = _to_heading(x[L.VN], x[L.VE], x[L.YAW])
+    if iw >= 0:
+        x[iw], x[iw + 1] = _to_heading(x[iw], x[iw + 1], x[L.YAW])
+    Pn = np.empty((n, n))
+    xn = np.empty(n)
     U = np.empty((n, n))
     Sg = np.empty((ns, n))
     Sf = np.empty((ns, n))
@@ -279,6 +344,7 @@ def strapdown_kernel(t, dv, dth, ctrl, rho, tas, alpha, beta, hbaro, magb, gps, 
                 vy -= Sg[s, ias + 1] * e2
                 vz -= Sg[s, ias + 2] * e2
             la = Sg[s, L.LAT]
+            gvn, gve = _to_ned(Sg[s, L.VN], Sg[s, L.VE], Sg[s, L.YAW])  # the point's NED velocity
             if s == 0 or (s - 1) % n >= L.NAV:
                 q0, q1, q2, q3 = c0q
                 sl, cl = sl0, cl0
@@ -296,17 +362,18 @@ def strapdown_kernel(t, dv, dth, ctrl, rho, tas, alpha, beta, hbaro, magb, gps, 
                 wn = Sg[s, iw] if iw >= 0 else 0.0
                 we = Sg[s, iw + 1] if iw >= 0 else 0.0
                 wd = Sg[s, iw + 2] if iw >= 0 else 0.0
-                u, v, w = air_velocity_nb(cp, Sg[s, L.VN], Sg[s, L.VE], Sg[s, L.VD], wn, we, wd)
+                wn, we = _to_ned(wn, we, Sg[s, L.YAW])
+                u, v, w = air_velocity_nb(cp, gvn, gve, Sg[s, L.VD], wn, we, wd)
                 V, al, be, sa, ca = air_data_nb(u, v, w)
                 FP[s, 0], FP[s, 1], FP[s, 2] = specific_force_nb(
                     cv, pv, rho[k - 1], V, al, be, sa, ca, RT[s, 0], RT[s, 1], RT[s, 2],
                     ctrl[k - 1, 0], ctrl[k - 1, 1], ctrl[k - 1, 2], ctrl[k - 1, 3])  # fmt: skip
-            if series_ok(tx, ty, tz, Sg[s, L.VN], dt):  # the branch-free series step is exact
-                r = ins_step_core(la, Sg[s, L.LON], Sg[s, L.H], Sg[s, L.VN], Sg[s, L.VE],
+            if series_ok(tx, ty, tz, gvn, dt):  # the branch-free series step is exact
+                r = ins_step_core(la, Sg[s, L.LON], Sg[s, L.H], gvn, gve,
                                   Sg[s, L.VD], sl, cl, q0, q1, q2, q3,
                                   vx, vy, vz, tx, ty, tz, dt, True)  # fmt: skip
             else:
-                r = ins_step_core(la, Sg[s, L.LON], Sg[s, L.H], Sg[s, L.VN], Sg[s, L.VE],
+                r = ins_step_core(la, Sg[s, L.LON], Sg[s, L.H], gvn, gve,
                                   Sg[s, L.VD], sl, cl, q0, q1, q2, q3,
                                   vx, vy, vz, tx, ty, tz, dt, False)  # fmt: skip
             for i in range(6):
@@ -326,6 +393,11 @@ def strapdown_kernel(t, dv, dth, ctrl, rho, tas, alpha, beta, hbaro, magb, gps, 
                     Sf[0, L.YAW], sy0, cy0)  # fmt: skip
             for i in range(L.NAV, n):
                 Sf[s, i] = Sg[s, i]
+            # back to the heading frame of the point's new yaw (the wind is constant in NED)
+            Sf[s, L.VN], Sf[s, L.VE] = _to_heading(Sf[s, L.VN], Sf[s, L.VE], Sf[s, L.YAW])
+            if iw >= 0:
+                wn, we = _to_ned(Sg[s, iw], Sg[s, iw + 1], Sg[s, L.YAW])
+                Sf[s, iw], Sf[s, iw + 1] = _to_heading(wn, we, Sf[s, L.YAW])
         # ---- Q this step: accelerometer scale/misalignment, whitened, ∝ |f − f̄|² (f̄ the part
         # a bias absorbs; :mod:`man_sim.nav.tuning`): the transients at turn entry and exit
         # (the lift-axis column's coherent part is the m_a block)
@@ -339,31 +411,33 @@ def strapdown_kernel(t, dv, dth, ctrl, rho, tas, alpha, beta, hbaro, magb, gps, 
         for i in range(3):
             Qk[L.VN + i] = Qd[L.VN + i] + qv
         # through the outage the wind is w̄ (its estimate when GPS was lost) plus a first-order
-        # Gauss-Markov deviation: w⁻ = w̄ + φ(w − w̄), φ = e^(−dt/τ), Q = σ²(1 − φ²) — linear,
-        # so it is applied exactly to the points, the mean and the static covariance
+        # Gauss-Markov deviation: w⁻ = w̄ + φ(w − w̄), φ = e^(−dt/τ), Q = σ²(1 − φ²), applied
+        # in NED to every point (the wind is a dynamic block of the predict below)
         if iw >= 0 and t[k] >= t_out and tune[L.T_WGM_TAUH] > 0.0:
             if not gm_on:  # the deviation's variance also holds w̄'s own error
                 gm_on = True
                 for j in range(3):
                     wvar[j] = P[iw + j, iw + j]
-                    if not have_wbar:
-                        wbar[j] = x[iw + j]
+                if not have_wbar:
+                    wbar[0], wbar[1] = _to_ned(x[iw], x[iw + 1], x[L.YAW])
+                    wbar[2] = x[iw + 2]
             for j in range(3):
                 tau = tune[L.T_WGM_TAUH] if j < 2 else tune[L.T_WGM_TAUV]
                 var = (tune[L.T_WGM_VARH] if j < 2 else tune[L.T_WGM_VARV]) + wvar[j]
                 phi = math.exp(-dt / tau)
                 gmphi[j] = phi
                 Qk[iw + j] = var * (1.0 - phi * phi)
-                x[iw + j] = wbar[j] + phi * (x[iw + j] - wbar[j])
-                for s in range(ns):
-                    Sf[s, iw + j] = wbar[j] + phi * (Sf[s, iw + j] - wbar[j])
-            for a in range(L.NAV, n):
-                fa = gmphi[a - iw] if iw <= a < iw + 3 else 1.0
-                for b in range(L.NAV, n):
-                    fb = gmphi[b - iw] if iw <= b < iw + 3 else 1.0
-                    P[a, b] *= fa * fb
-        # every block after the navigation one is static (random walk or constant) or linear
-        predict_static_nb(Wm, Wc, Sf, L.YAW, L.NAV, x, P, DX, WDT, Qk)
+            for s in range(ns):
+                wn, we = _to_ned(Sf[s, iw], Sf[s, iw + 1], Sf[s, L.YAW])
+                wn = wbar[0] + gmphi[0] * (wn - wbar[0])
+                we = wbar[1] + gmphi[1] * (we - wbar[1])
+                Sf[s, iw], Sf[s, iw + 1] = _to_heading(wn, we, Sf[s, L.YAW])
+                Sf[s, iw + 2] = wbar[2] + gmphi[2] * (Sf[s, iw + 2] - wbar[2])
+        # the navigation block and the wind (heading frame: it turns with the yaw) are dynamic,
+        # every other block static (random walk or constant); the transform's dynamic part
+        # ends after the wind block
+        predict_static_nb(Wm, Wc, Sf, L.YAW, iw + 3 if iw >= L.NAV else L.NAV, x, P, DX, WDT,
+                          Qk)  # fmt: skip
         # ---- which rows this step
         use_air = (flags[L.F_AIR] != 0 and math.isfinite(tas[k]) and math.isfinite(alpha[k])
                    and math.isfinite(beta[k]))  # fmt: skip
@@ -389,7 +463,9 @@ def strapdown_kernel(t, dv, dth, ctrl, rho, tas, alpha, beta, hbaro, magb, gps, 
             wn = Sf[s, iw] if iw >= 0 else 0.0
             we = Sf[s, iw + 1] if iw >= 0 else 0.0
             wd = Sf[s, iw + 2] if iw >= 0 else 0.0
-            u, v, w = air_velocity_nb(c, Sf[s, L.VN], Sf[s, L.VE], Sf[s, L.VD], wn, we, wd)
+            wn, we = _to_ned(wn, we, Sf[s, L.YAW])
+            fvn, fve = _to_ned(Sf[s, L.VN], Sf[s, L.VE], Sf[s, L.YAW])
+            u, v, w = air_velocity_nb(c, fvn, fve, Sf[s, L.VD], wn, we, wd)
             V, al, be, sa, ca = air_data_nb(u, v, w)
             j = 0
             if use_air:
@@ -406,6 +482,7 @@ def strapdown_kernel(t, dv, dth, ctrl, rho, tas, alpha, beta, hbaro, magb, gps, 
             if use_gps:
                 for i in range(6):
                     Hz[s, j + i] = Sf[s, i]
+                Hz[s, j + 3], Hz[s, j + 4] = fvn, fve
                 j += 6
             if use_force:
                 # Δv~/dt is the mean over the interval: the VDM averaged over its two ends
@@ -439,7 +516,9 @@ def strapdown_kernel(t, dv, dth, ctrl, rho, tas, alpha, beta, hbaro, magb, gps, 
             wn = Sf[0, iw] if iw >= 0 else 0.0
             we = Sf[0, iw + 1] if iw >= 0 else 0.0
             wd = Sf[0, iw + 2] if iw >= 0 else 0.0
-            _wind_inflation(c, Sf[0, L.VN] - wn, Sf[0, L.VE] - we, Sf[0, L.VD] - wd, cv, pv, rk,
+            wn, we = _to_ned(wn, we, Sf[0, L.YAW])
+            cvn, cve = _to_ned(Sf[0, L.VN], Sf[0, L.VE], Sf[0, L.YAW])
+            _wind_inflation(c, cvn - wn, cve - we, Sf[0, L.VD] - wd, cv, pv, rk,
                             RT[0, 0], RT[0, 1], RT[0, 2], de, da, dr, thr, wsen)  # fmt: skip
             for i in range(3):
                 wsen[i] *= wk + (tx_, ty_, tz_)[i]
@@ -479,7 +558,9 @@ def strapdown_kernel(t, dv, dth, ctrl, rho, tas, alpha, beta, hbaro, magb, gps, 
             wn = Sf[0, iw] if iw >= 0 else 0.0
             we = Sf[0, iw + 1] if iw >= 0 else 0.0
             wd = Sf[0, iw + 2] if iw >= 0 else 0.0
-            u, v, w = air_velocity_nb(c, Sf[0, L.VN], Sf[0, L.VE], Sf[0, L.VD], wn, we, wd)
+            wn, we = _to_ned(wn, we, Sf[0, L.YAW])
+            cvn, cve = _to_ned(Sf[0, L.VN], Sf[0, L.VE], Sf[0, L.YAW])
+            u, v, w = air_velocity_nb(c, cvn, cve, Sf[0, L.VD], wn, we, wd)
             V, al, be, sa, ca = air_data_nb(u, v, w)
             sx, sy, sz = force_sigma_nb(cv, pv, rk, V, al, be, sa, ca, RT[0, 0], RT[0, 1],
                                         RT[0, 2], de, da, dr)  # fmt: skip
@@ -521,8 +602,10 @@ def strapdown_kernel(t, dv, dth, ctrl, rho, tas, alpha, beta, hbaro, magb, gps, 
         if iw >= 0 and not gm_on and tune[L.T_WMEAN_TAU] > 0.0:  # w̄: running mean (GPS phase)
             b = math.exp(-dt / tune[L.T_WMEAN_TAU]) if have_wbar else 0.0
             have_wbar = True
-            for j in range(3):
-                wbar[j] = b * wbar[j] + (1.0 - b) * x[iw + j]
+            wn, we = _to_ned(x[iw], x[iw + 1], x[L.YAW])
+            wbar[0] = b * wbar[0] + (1.0 - b) * wn
+            wbar[1] = b * wbar[1] + (1.0 - b) * we
+            wbar[2] = b * wbar[2] + (1.0 - b) * x[iw + 2]
         finite = True
         for i in range(n):
             if not math.isfinite(x[i]):
@@ -532,13 +615,22 @@ def strapdown_kernel(t, dv, dth, ctrl, rho, tas, alpha, beta, hbaro, magb, gps, 
                     finite = False
         if not finite:
             return X, Pd, P9, INN, 3, k, ngate
+        # outputs in NED: the state's pairs by R_z(ψ), the covariance by J P Jᵀ
         for i in range(n):
-            X[k, i] = x[i]
-            Pd[k, i] = P[i, i]
+            xn[i] = x[i]
+            for jj in range(n):
+                Pn[i, jj] = P[i, jj]
+        _rotate_pairs(Pn, xn, iw, True)
+        xn[L.VN], xn[L.VE] = _to_ned(x[L.VN], x[L.VE], x[L.YAW])
+        if iw >= 0:
+            xn[iw], xn[iw + 1] = _to_ned(x[iw], x[iw + 1], x[L.YAW])
+        for i in range(n):
+            X[k, i] = xn[i]
+            Pd[k, i] = Pn[i, i]
         if k % dec == 0:
             for i in range(9):
                 for jj in range(9):
-                    P9[k // dec, i, jj] = P[i, jj]
+                    P9[k // dec, i, jj] = Pn[i, jj]
         for jj in range(m):
             INN[k, rows[jj]] = innov[jj]
     return X, Pd, P9, INN, 0, N, ngate
