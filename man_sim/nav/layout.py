@@ -71,10 +71,11 @@ TUNE_NAMES: tuple[str, ...] = (
     "wind_gm_tau_h", "wind_gm_tau_v",  # outage wind Gauss-Markov correlation times (s; 0: walk)
     "wind_gm_var_h", "wind_gm_var_v",  # ... and its stationary variances about w̄ ((m/s)²)
     "wind_mean_tau",  # time constant (s) of w̄, the GPS-phase running mean of the wind estimate
+    "yaw_consider",  # 1: yaw is a Schmidt consider state of the outage updates (see strapdown)
 )  # fmt: skip
 (T_RFX, T_RFY, T_RFZ, T_VDMK, T_RTAS, T_RALPHA, T_RBETA, T_RBARO, T_RMAG, T_RGLAT, T_RGLON,
  T_RGH, T_RGV, T_ASFQ, T_ASFR, T_ASFTAU, T_WINDK, T_GATE, T_TURBX, T_TURBY,
- T_TURBZ, T_WGM_TAUH, T_WGM_TAUV, T_WGM_VARH, T_WGM_VARV, T_WMEAN_TAU) = range(26)  # fmt: skip
+ T_TURBZ, T_WGM_TAUH, T_WGM_TAUV, T_WGM_VARH, T_WGM_VARV, T_WMEAN_TAU, T_YAW_CONS) = range(27)  # fmt: skip
 N_TUNE = len(TUNE_NAMES)
 
 # ---------------------------------------------------------------- thesis formulation
@@ -89,7 +90,7 @@ THESIS_MEAS_NAMES: tuple[str, ...] = (
 _checks = (
     (len(BLOCK_SLOTS), N_SLOTS),
     (sum(s for _, s in ROW_KINDS), M_MAX),
-    (len(TUNE_NAMES), 26),
+    (len(TUNE_NAMES), 27),
     (MEAS_NAMES.index("tas"), M_AIR),
     (MEAS_NAMES.index("h_baro"), M_BARO),
     (MEAS_NAMES.index("mx"), M_MAG),

@@ -53,6 +53,22 @@ heading information from the force rows. Measured with NED states:
 In the heading frame a yaw point is a rigid rotation, and these rows no longer depend on ψ. The
 wind then turns with the yaw, so it is a dynamic block of the predict.
 
+**Heading in the outage.** After GPS is lost, an architecture without a magnetometer has no row
+that depends on ψ. Its only route into ψ is the cross-covariance with v_h, w_h and the tilt: the
+memory of the GPS phase's velocity, and the wind's pull towards w̄, which is held in NED.
+- In calm air that route carries information. The yaw updates work against the gyro's drift
+  (``airspeed``, consumer IMU, 6 seeds: opposite in sign to it in 4).
+- In turbulence it carries an artefact. The yaw gain of the lateral force row co-varies with
+  that row's innovation at the gusts' time scale (a sigma-point gain depends on the state the
+  gust has just moved). So Σ K_ψ ν grows with one sign in every seed, while
+  mean(K_ψ)·mean(ν)·N stays near 0. Measured for ``wind``, consumer IMU, moderate wind, over the
+  300 s outage: +14.7° of yaw from f_y against −0.1° (4 seeds); +13.1° from all updates
+  (10 seeds), the yaw error ending at 18.8°.
+A filter told to expect turbulence therefore makes the yaw a Schmidt consider state of its
+outage updates (tune ``yaw_consider``, :mod:`man_sim.nav.tuning`). The yaw's mean and variance
+are not updated; its cross terms are. σ_ψ then grows with the gyro model only, and the heading
+is the gyro's, calibrated in the GPS phase.
+
 Consider blocks (:attr:`man_sim.nav.registry.Architecture.consider`): the IMU error blocks an
 architecture does not estimate are estimated while GPS is fused and frozen from the outage on
 (``cons``, ``t_cons``; m_a from t = 0): their mean and own covariance are restored after each
@@ -304,9 +320,9 @@ def strapdown_kernel(t, dv, dth, ctrl, rho, tas, alpha, beta, hbaro, magb, gps, 
     run_gated = 0
     a_bar = 0.0
     nc = cons.shape[0]
-    xc = np.empty(nc)
-    Pcc = np.empty((nc, nc))
-    fr = np.empty(nc, dtype=np.int64)
+    xc = np.empty(nc + 1)  # the consider states of this step's update (+ the yaw)
+    Pcc = np.empty((nc + 1, nc + 1))
+    fr = np.empty(nc + 1, dtype=np.int64)
     gm_on = have_wbar = False
     wbar = np.zeros(3)
     wvar = np.zeros(3)
@@ -588,6 +604,9 @@ def strapdown_kernel(t, dv, dth, ctrl, rho, tas, alpha, beta, hbaro, magb, gps, 
             if t[k] >= t_cons[i]:
                 fr[nf] = cons[i]
                 nf += 1
+        if tune[L.T_YAW_CONS] != 0.0 and t[k] >= t_out:  # heading in the outage (docstring)
+            fr[nf] = L.YAW
+            nf += 1
         for i in range(nf):
             xc[i] = x[fr[i]]
             for j in range(nf):

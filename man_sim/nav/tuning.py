@@ -264,6 +264,9 @@ def derive(arch, grade, sensors, expect: Expectation, dt: float, lat0: float,
     t[L.T_ASFR] = s2 * ka
     t[L.T_ASFTAU] = TAU_ACCEL_MEAN
     t[L.T_GATE] = FORCE_GATE
+    # in turbulence, without a heading sensor, the outage's updates leave the yaw alone (a Schmidt
+    # consider state; :mod:`man_sim.nav.strapdown`, "Heading in the outage")
+    t[L.T_YAW_CONS] = float(expect.turb_sigma[0] > 0.0 and not arch.uses("mag"))
     if arch.has("wind") and expect.turb_sigma[0] > 0.0:
         # outage wind: w̄ + Gauss-Markov deviation (module docstring)
         (sh, sv), (th, tv) = expect.turb_sigma, expect.turb_tau
