@@ -199,6 +199,11 @@ def test_derived_tuning_follows_the_error_model():
     sa = lay.block("accel_scale")
     np.testing.assert_allclose(t.p0[sa], [g.accel.misalignment] * 2 + [g.accel.scale_factor])
     assert np.all(tw.p0[sa] < 1e-9) and np.all(t.q[sa] < 1e-19)
+    # the yaw is a consider state of the outage updates only in turbulence, and only without a
+    # magnetometer (the strapdown module docstring, "Heading in the outage")
+    assert t.tune[L.T_YAW_CONS] == 0 and tw.tune[L.T_YAW_CONS] == 0
+    assert tb.tune[L.T_YAW_CONS] == 1
+    assert derive(base, g, SensorConfig(), calm, dt, 0.68, 400.0).tune[L.T_YAW_CONS] == 0
 
 
 def _ideal_run(arch, scenario="manoeuvres"):
@@ -255,6 +260,36 @@ def test_consider_blocks_are_frozen_after_the_outage():
     k = len(inp.t) - 1
     np.testing.assert_allclose(res.P_diag[-1, c], tun.p0[c] ** 2 + k * tun.q[c], rtol=1e-9)
     assert np.any(res.x[-1, :9] != x0[:9])  # the estimated states did move
+
+
+def test_yaw_is_a_consider_state_of_the_outage_updates_when_told():
+    """With ``yaw_consider`` set, no update after the outage moves the yaw's variance (Schmidt:
+    its mean and own variance are kept, the cross terms updated), so σ_ψ only grows; before the
+    outage, and without the flag, the force rows do reduce it."""
+    import dataclasses
+
+    from man_sim.nav.man import StrapdownInputs, run_strapdown
+
+    inp, a, tun, x0 = _exact_start("baseline", "industrial", 6)
+    si = StrapdownInputs(inp.t, inp.dv, inp.dth, inp.controls, inp.rho)
+    af = load_airframe(default_xml())
+    P0 = tun.p0**2
+    P0[L.YAW] = math.radians(3.0) ** 2  # room for the rows to act on
+    k2 = int(np.searchsorted(inp.t, 2.0))
+
+    def dvar(flag):
+        tu = tun.tune.copy()
+        tu[L.T_YAW_CONS] = flag
+        res = run_strapdown(si, "baseline", af, x0, P0, dataclasses.replace(tun, tune=tu),
+                            t_consider=2.0)  # fmt: skip
+        assert res.status == "ok"
+        return res.P_diag[:, L.YAW]
+
+    on, off = dvar(1.0), dvar(0.0)
+    assert np.all(np.diff(on[k2:]) >= 0.0)  # after the outage the yaw variance never shrinks
+    assert np.any(np.diff(on[:k2 - 1]) < 0.0)  # ... before it the updates do reduce it
+    assert np.array_equal(on[:k2], off[:k2])
+    assert off[-1] < on[-1] * 0.999  # without the flag they go on reducing it after it
 
 
 def test_always_consider_blocks_are_frozen_from_the_start():
