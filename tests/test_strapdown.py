@@ -287,7 +287,7 @@ def test_yaw_is_a_consider_state_of_the_outage_updates_when_told():
 
     on, off = dvar(1.0), dvar(0.0)
     assert np.all(np.diff(on[k2:]) >= 0.0)  # after the outage the yaw variance never shrinks
-    assert np.any(np.diff(on[:k2 - 1]) < 0.0)  # ... before it the updates do reduce it
+    assert np.any(np.diff(on[: k2 - 1]) < 0.0)  # ... before it the updates do reduce it
     assert np.array_equal(on[:k2], off[:k2])
     assert off[-1] < on[-1] * 0.999  # without the flag they go on reducing it after it
 
@@ -337,7 +337,12 @@ def test_an_accel_scale_block_with_no_scale_error_does_not_bias_the_accel_bias()
     iz = a.layout().index("ba_z")
     err = res.x[::100, iz] - b[2]
     sig = np.sqrt(res.P_diag[::100, iz])
-    print("ba_z err (mg)", np.round(err[::10] / 9.80665e-3, 2), "3σ", np.round(3 * sig[-1] / 9.80665e-3, 2))
+    print(
+        "ba_z err (mg)",
+        np.round(err[::10] / 9.80665e-3, 2),
+        "3σ",
+        np.round(3 * sig[-1] / 9.80665e-3, 2),
+    )
     assert np.all(np.abs(err[5:]) <= 3 * sig[5:])
 
 
