@@ -57,7 +57,7 @@ wind then turns with the yaw, so it is a dynamic block of the predict.
 that depends on ψ. Its only route into ψ is the cross-covariance with v_h, w_h and the tilt: the
 memory of the GPS phase's velocity, and the wind's pull towards w̄, which is held in NED.
 - In calm air that route carries information. The yaw updates work against the gyro's drift
-  (``airspeed``, consumer IMU, 6 seeds: opposite in sign to it in 4).
+  (``airspeed``, consumer IMU, 6 seeds: opposite in sign to it in 5, the sixth 0.0°).
 - In turbulence it carries an artefact. The yaw gain of the lateral force row co-varies with
   that row's innovation at the gusts' time scale (a sigma-point gain depends on the state the
   gust has just moved). So Σ K_ψ ν grows with one sign in every seed, while
