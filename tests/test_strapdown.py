@@ -384,6 +384,29 @@ def test_consistency_calm_air(grade, err):
 
 
 @pytest.mark.slow
+@pytest.mark.parametrize("grade", ["consumer", "automotive", "tactical"])
+def test_wind_architecture_attitude_in_moderate_wind(grade):
+    """Issue 10, point 2 (was short): moderate wind, 10 seeds, ``wind`` (no air data, no
+    magnetometer) ends the outage with less mean attitude error than INS alone. With NED states
+    it did not (automotive 5.71° against 5.34°, tactical 0.367° against 0.293°), nor with the
+    heading frame alone (consumer 19.0° against 18.0°): the yaw took a biased push from the
+    lateral force row (``man_sim.nav.strapdown``, "Heading in the outage")."""
+    from joblib import Parallel, delayed
+
+    st = Settings(study_seed=2026)  # the seeds of ``studies/outage_wind.yaml``
+
+    def runs(arch):
+        keys = [RunKey("racetrack_outage", s, arch, grade, 0.0, "moderate") for s in range(10)]
+        return [r.row for r in Parallel(n_jobs=2)(delayed(run_one)(k, st) for k in keys)]
+
+    ins, rows = runs("ins"), runs("wind")
+    assert all(r["status"] == "ok" for r in rows)
+    a, b = np.mean([r["att_err"] for r in rows]), np.mean([r["att_err"] for r in ins])
+    print(grade, "wind", round(a, 3), "ins", round(b, 3))
+    assert a <= b
+
+
+@pytest.mark.slow
 def test_bias_architecture_attitude_in_calm_air_with_a_consumer_imu():
     """Issue 10, point 2 (was short): consumer IMU, calm air, 3 seeds — ``bias`` (accelerometer
     bias states updated in GPS denial) ends the outage with less attitude error than INS alone,
