@@ -48,8 +48,8 @@ With NED states, a yaw sigma point moves the velocity along the linear generator
 which at 2.74 σ_ψ ≈ 30° is not a rotation (|v| +5 %, lift +10 %), and the filter took false
 heading information from the force rows. Measured with NED states:
 - σ_ψ 3–4° against yaw errors of 18–32° (GPS-denied `baseline`, industrial IMU);
-- a turn-direction yaw drift of `wind` in turbulence, 5.71° against INS alone's 5.34°
-  (automotive).
+- `wind` in moderate wind ending the outage at 5.71° of attitude against INS alone's 5.34°
+  (automotive; ``studies/outage_wind.yaml``, 10 seeds).
 In the heading frame a yaw point is a rigid rotation, and these rows no longer depend on ψ. The
 wind then turns with the yaw, so it is a dynamic block of the predict.
 
