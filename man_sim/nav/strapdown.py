@@ -221,18 +221,10 @@ def _nis3(Hz, j, z, Rm, Wm, Wc):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _to_ned(hx, hy, psi):
-    """NED (north, east) components of a horizontal vector given in the heading frame
-    (forward-level, right-level) of heading ψ: (x_N, x_E) = R_z(ψ) (x_h, y_h)."""
-    c, s = math.cos(psi), math.sin(psi)
-    return c * hx - s * hy, s * hx + c * hy
-
-
-@njit(cache=True, error_model="numpy", inline="always")
-def _to_heading(xn, xe, psi):
-    """Heading-frame components of a horizontal NED vector: R_z(−ψ) (x_N, x_E)."""
-    c, s = math.cos(psi), math.sin(psi)
-    return c * xn + s * xe, -s * xn + c * xe
+def _rz(x, y, c, s):
+    """R_z(ψ) (x, y) for c = cos ψ, s = sin ψ: a heading-frame pair (forward-level,
+    right-level) to its NED (north, east) components; with −s, NED to the heading frame."""
+    return c * x - s * y, s * x + c * y
 
 
 @njit(cache=True, error_model="numpy")
@@ -247,8 +239,7 @@ def _rotate_pairs(P, x, iw, to_ned):
     c, s = math.cos(x[L.YAW]), math.sin(x[L.YAW])
     if not to_ned:
         s = -s
-    pairs = (L.VN, iw) if iw >= 0 else (L.VN, -1)
-    for a in pairs:
+    for a in (L.VN, iw):  # iw = −1: no wind block
         if a < 0:
             continue
         ox, oy = c * x[a] - s * x[a + 1], s * x[a] + c * x[a + 1]  # the output pair
@@ -294,14 +285,16 @@ def strapdown_kernel(t, dv, dth, ctrl, rho, tas, alpha, beta, hbaro, magb, gps, 
             P9[0, i, j] = P[i, j]
     # the filter carries the horizontal velocity and wind in the heading frame (module docstring)
     _rotate_pairs(P, x, iw, False)
-    x[L.VN], x[L.VE] = _to_heading(x[L.VN], x[L.VE], x[L.YAW])
+    cyx, syx = math.cos(x[L.YAW]), math.sin(x[L.YAW])
+    x[L.VN], x[L.VE] = _rz(x[L.VN], x[L.VE], cyx, -syx)
     if iw >= 0:
-        x[iw], x[iw + 1] = _to_heading(x[iw], x[iw + 1], x[L.YAW])
+        x[iw], x[iw + 1] = _rz(x[iw], x[iw + 1], cyx, -syx)
     Pn = np.empty((n, n))
     xn = np.empty(n)
     U = np.empty((n, n))
     Sg = np.empty((ns, n))
     Sf = np.empty((ns, n))
+    CSF = np.empty((ns, 2))  # cos, sin of each propagated point's yaw (its heading frame)
     CT = np.empty((ns, 9))
     DX = np.empty((ns, n))
     WDT = np.empty((n, ns))
@@ -360,7 +353,13 @@ def strapdown_kernel(t, dv, dth, ctrl, rho, tas, alpha, beta, hbaro, magb, gps, 
                 vy -= Sg[s, ias + 1] * e2
                 vz -= Sg[s, ias + 2] * e2
             la = Sg[s, L.LAT]
-            gvn, gve = _to_ned(Sg[s, L.VN], Sg[s, L.VE], Sg[s, L.YAW])  # the point's NED velocity
+            # the point's NED velocity and wind (its own yaw; the wind is constant in NED)
+            cyg, syg = math.cos(Sg[s, L.YAW]), math.sin(Sg[s, L.YAW])
+            gvn, gve = _rz(Sg[s, L.VN], Sg[s, L.VE], cyg, syg)
+            gwn = gwe = gwd = 0.0
+            if iw >= 0:
+                gwn, gwe = _rz(Sg[s, iw], Sg[s, iw + 1], cyg, syg)
+                gwd = Sg[s, iw + 2]
             if s == 0 or (s - 1) % n >= L.NAV:
                 q0, q1, q2, q3 = c0q
                 sl, cl = sl0, cl0
@@ -375,11 +374,7 @@ def strapdown_kernel(t, dv, dth, ctrl, rho, tas, alpha, beta, hbaro, magb, gps, 
             RT[s, 1] = ty / dt - (cp[1] * wie_n + cp[7] * wie_d)
             RT[s, 2] = tz / dt - (cp[2] * wie_n + cp[8] * wie_d)
             if use_force:
-                wn = Sg[s, iw] if iw >= 0 else 0.0
-                we = Sg[s, iw + 1] if iw >= 0 else 0.0
-                wd = Sg[s, iw + 2] if iw >= 0 else 0.0
-                wn, we = _to_ned(wn, we, Sg[s, L.YAW])
-                u, v, w = air_velocity_nb(cp, gvn, gve, Sg[s, L.VD], wn, we, wd)
+                u, v, w = air_velocity_nb(cp, gvn, gve, Sg[s, L.VD], gwn, gwe, gwd)
                 V, al, be, sa, ca = air_data_nb(u, v, w)
                 FP[s, 0], FP[s, 1], FP[s, 2] = specific_force_nb(
                     cv, pv, rho[k - 1], V, al, be, sa, ca, RT[s, 0], RT[s, 1], RT[s, 2],
@@ -409,11 +404,12 @@ def strapdown_kernel(t, dv, dth, ctrl, rho, tas, alpha, beta, hbaro, magb, gps, 
                     Sf[0, L.YAW], sy0, cy0)  # fmt: skip
             for i in range(L.NAV, n):
                 Sf[s, i] = Sg[s, i]
-            # back to the heading frame of the point's new yaw (the wind is constant in NED)
-            Sf[s, L.VN], Sf[s, L.VE] = _to_heading(Sf[s, L.VN], Sf[s, L.VE], Sf[s, L.YAW])
+            # back to the heading frame of the point's new yaw (its cos/sin kept for the rows)
+            cyf, syf = math.cos(Sf[s, L.YAW]), math.sin(Sf[s, L.YAW])
+            CSF[s, 0], CSF[s, 1] = cyf, syf
+            Sf[s, L.VN], Sf[s, L.VE] = _rz(Sf[s, L.VN], Sf[s, L.VE], cyf, -syf)
             if iw >= 0:
-                wn, we = _to_ned(Sg[s, iw], Sg[s, iw + 1], Sg[s, L.YAW])
-                Sf[s, iw], Sf[s, iw + 1] = _to_heading(wn, we, Sf[s, L.YAW])
+                Sf[s, iw], Sf[s, iw + 1] = _rz(gwn, gwe, cyf, -syf)
         # ---- Q this step: accelerometer scale/misalignment, whitened, ∝ |f − f̄|² (f̄ the part
         # a bias absorbs; :mod:`man_sim.nav.tuning`): the transients at turn entry and exit
         # (the lift-axis column's coherent part is the m_a block)
@@ -435,7 +431,8 @@ def strapdown_kernel(t, dv, dth, ctrl, rho, tas, alpha, beta, hbaro, magb, gps, 
                 for j in range(3):
                     wvar[j] = P[iw + j, iw + j]
                 if not have_wbar:
-                    wbar[0], wbar[1] = _to_ned(x[iw], x[iw + 1], x[L.YAW])
+                    wbar[0], wbar[1] = _rz(x[iw], x[iw + 1], math.cos(x[L.YAW]),
+                                           math.sin(x[L.YAW]))  # fmt: skip
                     wbar[2] = x[iw + 2]
             for j in range(3):
                 tau = tune[L.T_WGM_TAUH] if j < 2 else tune[L.T_WGM_TAUV]
@@ -444,10 +441,10 @@ def strapdown_kernel(t, dv, dth, ctrl, rho, tas, alpha, beta, hbaro, magb, gps, 
                 gmphi[j] = phi
                 Qk[iw + j] = var * (1.0 - phi * phi)
             for s in range(ns):
-                wn, we = _to_ned(Sf[s, iw], Sf[s, iw + 1], Sf[s, L.YAW])
+                wn, we = _rz(Sf[s, iw], Sf[s, iw + 1], CSF[s, 0], CSF[s, 1])
                 wn = wbar[0] + gmphi[0] * (wn - wbar[0])
                 we = wbar[1] + gmphi[1] * (we - wbar[1])
-                Sf[s, iw], Sf[s, iw + 1] = _to_heading(wn, we, Sf[s, L.YAW])
+                Sf[s, iw], Sf[s, iw + 1] = _rz(wn, we, CSF[s, 0], -CSF[s, 1])
                 Sf[s, iw + 2] = wbar[2] + gmphi[2] * (Sf[s, iw + 2] - wbar[2])
         # the navigation block and the wind (heading frame: it turns with the yaw) are dynamic,
         # every other block static (random walk or constant); the transform's dynamic part
@@ -476,11 +473,11 @@ def strapdown_kernel(t, dv, dth, ctrl, rho, tas, alpha, beta, hbaro, magb, gps, 
         for s in range(ns):
             c = (CT[s, 0], CT[s, 1], CT[s, 2], CT[s, 3], CT[s, 4], CT[s, 5], CT[s, 6], CT[s, 7],
                  CT[s, 8])  # fmt: skip
-            wn = Sf[s, iw] if iw >= 0 else 0.0
-            we = Sf[s, iw + 1] if iw >= 0 else 0.0
-            wd = Sf[s, iw + 2] if iw >= 0 else 0.0
-            wn, we = _to_ned(wn, we, Sf[s, L.YAW])
-            fvn, fve = _to_ned(Sf[s, L.VN], Sf[s, L.VE], Sf[s, L.YAW])
+            wn = we = wd = 0.0
+            if iw >= 0:
+                wn, we = _rz(Sf[s, iw], Sf[s, iw + 1], CSF[s, 0], CSF[s, 1])
+                wd = Sf[s, iw + 2]
+            fvn, fve = _rz(Sf[s, L.VN], Sf[s, L.VE], CSF[s, 0], CSF[s, 1])
             u, v, w = air_velocity_nb(c, fvn, fve, Sf[s, L.VD], wn, we, wd)
             V, al, be, sa, ca = air_data_nb(u, v, w)
             j = 0
@@ -527,14 +524,15 @@ def strapdown_kernel(t, dv, dth, ctrl, rho, tas, alpha, beta, hbaro, magb, gps, 
         # sub-step turbulence into the force rows (every aircraft by its own sensitivity) and,
         # without wind states, the unknown wind into the force and air rows
         wk = tune[L.T_WINDK] if iw < 0 else 0.0
+        # the central point's NED velocity and wind, for the R terms below
+        cvn, cve = _rz(Sf[0, L.VN], Sf[0, L.VE], CSF[0, 0], CSF[0, 1])
+        cwn = cwe = cwd = 0.0
+        if iw >= 0:
+            cwn, cwe = _rz(Sf[0, iw], Sf[0, iw + 1], CSF[0, 0], CSF[0, 1])
+            cwd = Sf[0, iw + 2]
         tx_, ty_, tz_ = tune[L.T_TURBX], tune[L.T_TURBY], tune[L.T_TURBZ]
         if (wk > 0.0 or tx_ + ty_ + tz_ > 0.0) and (use_force or use_air):
-            wn = Sf[0, iw] if iw >= 0 else 0.0
-            we = Sf[0, iw + 1] if iw >= 0 else 0.0
-            wd = Sf[0, iw + 2] if iw >= 0 else 0.0
-            wn, we = _to_ned(wn, we, Sf[0, L.YAW])
-            cvn, cve = _to_ned(Sf[0, L.VN], Sf[0, L.VE], Sf[0, L.YAW])
-            _wind_inflation(c, cvn - wn, cve - we, Sf[0, L.VD] - wd, cv, pv, rk,
+            _wind_inflation(c, cvn - cwn, cve - cwe, Sf[0, L.VD] - cwd, cv, pv, rk,
                             RT[0, 0], RT[0, 1], RT[0, 2], de, da, dr, thr, wsen)  # fmt: skip
             for i in range(3):
                 wsen[i] *= wk + (tx_, ty_, tz_)[i]
@@ -571,12 +569,7 @@ def strapdown_kernel(t, dv, dth, ctrl, rho, tas, alpha, beta, hbaro, magb, gps, 
             Rm[m + 3] = Rm[m + 4] = Rm[m + 5] = tune[L.T_RGV]
             m += 6
         if use_force:
-            wn = Sf[0, iw] if iw >= 0 else 0.0
-            we = Sf[0, iw + 1] if iw >= 0 else 0.0
-            wd = Sf[0, iw + 2] if iw >= 0 else 0.0
-            wn, we = _to_ned(wn, we, Sf[0, L.YAW])
-            cvn, cve = _to_ned(Sf[0, L.VN], Sf[0, L.VE], Sf[0, L.YAW])
-            u, v, w = air_velocity_nb(c, cvn, cve, Sf[0, L.VD], wn, we, wd)
+            u, v, w = air_velocity_nb(c, cvn, cve, Sf[0, L.VD], cwn, cwe, cwd)
             V, al, be, sa, ca = air_data_nb(u, v, w)
             sx, sy, sz = force_sigma_nb(cv, pv, rk, V, al, be, sa, ca, RT[0, 0], RT[0, 1],
                                         RT[0, 2], de, da, dr)  # fmt: skip
@@ -618,10 +611,11 @@ def strapdown_kernel(t, dv, dth, ctrl, rho, tas, alpha, beta, hbaro, magb, gps, 
             for j in range(nf):
                 P[fr[i], fr[j]] = Pcc[i, j]
         x[L.YAW] = wrap_pi_exact_nb(x[L.YAW])
+        cyx, syx = math.cos(x[L.YAW]), math.sin(x[L.YAW])  # the mean's heading frame
         if iw >= 0 and not gm_on and tune[L.T_WMEAN_TAU] > 0.0:  # w̄: running mean (GPS phase)
             b = math.exp(-dt / tune[L.T_WMEAN_TAU]) if have_wbar else 0.0
             have_wbar = True
-            wn, we = _to_ned(x[iw], x[iw + 1], x[L.YAW])
+            wn, we = _rz(x[iw], x[iw + 1], cyx, syx)
             wbar[0] = b * wbar[0] + (1.0 - b) * wn
             wbar[1] = b * wbar[1] + (1.0 - b) * we
             wbar[2] = b * wbar[2] + (1.0 - b) * x[iw + 2]
@@ -640,9 +634,9 @@ def strapdown_kernel(t, dv, dth, ctrl, rho, tas, alpha, beta, hbaro, magb, gps, 
             for jj in range(n):
                 Pn[i, jj] = P[i, jj]
         _rotate_pairs(Pn, xn, iw, True)
-        xn[L.VN], xn[L.VE] = _to_ned(x[L.VN], x[L.VE], x[L.YAW])
+        xn[L.VN], xn[L.VE] = _rz(x[L.VN], x[L.VE], cyx, syx)
         if iw >= 0:
-            xn[iw], xn[iw + 1] = _to_ned(x[iw], x[iw + 1], x[L.YAW])
+            xn[iw], xn[iw + 1] = _rz(x[iw], x[iw + 1], cyx, syx)
         for i in range(n):
             X[k, i] = xn[i]
             Pd[k, i] = Pn[i, i]
