@@ -71,3 +71,17 @@ def inputs_from_truth(truth, gyro=None, dv=None, tas=None, alpha=None, beta=None
         gyro = np.column_stack([c(n) for n in T.DTHETA]) / dtv[:, None]
     ctrl = np.column_stack([c(n) for n in T.CONTROLS])
     return ManInputs(t, dv, gyro, ctrl, c("rho"), tas, alpha, beta, h)
+
+
+def strapdown_setup(key, settings):
+    """(spec, truth, nav inputs, start) of a strapdown run of ``key``: what
+    :func:`man_sim.study.pipeline.strapdown_problem` takes, for tests that look inside a run."""
+    from man_sim.study import pipeline as pl
+    from man_sim.study.inputs import nav_inputs
+    from man_sim.study.runspec import resolve
+
+    spec = resolve(key, settings)
+    _, truth, _ = pl.truth_for(key, settings)
+    log = pl.sensors_for(spec)
+    inp = nav_inputs(truth, log)
+    return spec, truth, inp, pl.start_for(spec, inp, log)

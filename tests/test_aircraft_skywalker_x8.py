@@ -13,7 +13,10 @@ import pytest
 
 from man_sim.core.airframe import COEFF_NAMES, default_xml, load_airframe
 from man_sim.core.paths import shipped_dir
-from man_sim.nav.vdm import aero_hat_nb, thrust_nb
+from man_sim.flight.excite import LOAD_LOG, VDM_LOG, excite, trimmed
+from man_sim.flight.fdm import KT
+from man_sim.nav.vdm import thrust_nb
+from man_sim.study.fidelity import vdm_loads
 from tests.conftest import one_step_residuals
 
 AIRCRAFT_DIR, SCENARIO_DIR = shipped_dir("aircraft"), shipped_dir("scenarios")
@@ -22,32 +25,17 @@ XML = AIRCRAFT_DIR / "skywalker_x8" / "skywalker_x8.xml"
 ELEVON_LIMIT = math.radians(30.0)
 
 _PROPS = (
-    "aero/alpha-rad",
-    "aero/beta-rad",
-    "velocities/vt-fps",
-    "atmosphere/rho-slugs_ft3",
-    "aero/qbar-psf",
-    "aero/ci2vel",
-    "aero/bi2vel",
-    "man/aero/p-rad_sec",
-    "man/aero/q-rad_sec",
-    "man/aero/r-rad_sec",
-    "fcs/elevator-pos-rad",
-    "fcs/aileron-pos-rad",
-    "fcs/rudder-pos-rad",
-    "fcs/throttle-pos-norm",
-    "fcs/left-elevon-pos-rad",
-    "fcs/right-elevon-pos-rad",
-    "fcs/left-elevon-cmd-rad",
-    "forces/fbx-aero-lbs",
-    "forces/fby-aero-lbs",
-    "forces/fbz-aero-lbs",
-    "moments/l-aero-lbsft",
-    "moments/m-aero-lbsft",
-    "moments/n-aero-lbsft",
-    "forces/fbx-external-lbs",
-    "forces/fby-external-lbs",
-    "forces/fbz-external-lbs",
+    VDM_LOG
+    + (
+        "velocities/vt-fps",
+        "atmosphere/rho-slugs_ft3",
+        "fcs/throttle-pos-norm",
+        "fcs/left-elevon-pos-rad",
+        "fcs/right-elevon-pos-rad",
+        "fcs/left-elevon-cmd-rad",
+    )
+    + LOAD_LOG
+    + ("forces/fbx-external-lbs", "forces/fby-external-lbs", "forces/fbz-external-lbs")
 )
 _AERO = (
     ("forces/fbx-aero-lbs", "force"),
@@ -66,27 +54,7 @@ def _rel(a, b):
 def _vdm_aero(af, L) -> np.ndarray:
     """aero_hat_nb on logged JSBSim inputs, rate terms with the previous row's c/2V, b/2V
     (JSBSim 1.3.3's aerodynamics reads them one frame late; see tests/test_vdm.py)."""
-    from man_sim.flight.fdm import PSF
-
-    cv, pv = af.coeff_vector(), af.params_vector()
-    return np.array(
-        [
-            aero_hat_nb(
-                cv,
-                pv,
-                L["aero/qbar-psf"][k] * PSF,
-                L["aero/alpha-rad"][k],
-                L["aero/beta-rad"][k],
-                L["aero/bi2vel"][k - 1] * L["man/aero/p-rad_sec"][k],
-                L["aero/ci2vel"][k - 1] * L["man/aero/q-rad_sec"][k],
-                L["aero/bi2vel"][k - 1] * L["man/aero/r-rad_sec"][k],
-                L["fcs/elevator-pos-rad"][k],
-                L["fcs/aileron-pos-rad"][k],
-                L["fcs/rudder-pos-rad"][k],
-            )
-            for k in range(1, len(L["aero/qbar-psf"]))
-        ]
-    )
+    return vdm_loads(af, L)
 
 
 def _aero_errors(af, L) -> dict[str, float]:
@@ -133,16 +101,7 @@ def jsb_log():
     """2 s of JSBSim at 400 Hz from trim at 25 m/s with elevator/aileron/rudder doublets, a
     throttle step, turbulence rates on man/turb/* and, at 1.2-1.4 s, a full aileron pulse with
     nose-down elevator that drives the left elevon command into its 30 deg stop."""
-    from man_sim.app.contract import excite
-    from man_sim.flight.fdm import make_fdm
-
-    fdm = make_fdm(XML, 1 / 400)
-    fdm["ic/terrain-elevation-ft"] = 1000
-    fdm["ic/h-agl-ft"] = 330
-    fdm["ic/vt-kts"] = 48.6
-    fdm.run_ic()
-    fdm.do_trim(0)
-    return excite(fdm, _PROPS, pulse=(1.2, 1.4))
+    return excite(trimmed(XML, 48.6 * KT), _PROPS, pulse=(1.2, 1.4))
 
 
 def test_airframe_reads_the_contract(af):

@@ -12,9 +12,8 @@ from man_sim.nav import layout as L
 from man_sim.nav import registry
 from man_sim.nav.man import StrapdownInputs, measurement_matrix
 from man_sim.study import pipeline as pl
-from man_sim.study.inputs import nav_inputs
 from man_sim.study.keys import RunKey, Settings
-from man_sim.study.runspec import resolve
+from tests.conftest import strapdown_setup
 
 
 def test_it_has_no_vehicle_model_and_its_rows_are_the_pitot_and_a_zero_sideslip():
@@ -40,11 +39,7 @@ def test_its_states_are_learned_in_the_gps_phase_and_it_is_consistent():
     key = RunKey(
         "racetrack_outage", 0, "airdata_ekf", "tactical", 0.0, "moderate", aiding="calibrated"
     )
-    spec = resolve(key, st)
-    _, truth, _ = pl.truth_for(key, st)
-    log = pl.sensors_for(spec)
-    inp = nav_inputs(truth, log)
-    start = pl.start_for(spec, inp, log)
+    spec, truth, inp, start = strapdown_setup(key, st)
     prob = pl.strapdown_problem(spec, inp, start)
     res = prob.run()
     assert res.status == "ok"

@@ -54,13 +54,13 @@ EDITS: dict[str, tuple[str, str, str]] = {
     ),
     "R5": (
         "nav/layout.py",
-        '    "r_beta0",  # synthetic sideslip (rad²)\n)',
-        '    "r_beta0",  # synthetic sideslip (rad²)\n    "r_laser",  # laser altimeter (m²)\n)',
+        '    "model_tau",  # correlation time (s) of the VDM\'s structural force residual (Gauss-Markov)\n)',
+        '    "model_tau",  # correlation time (s) of the VDM\'s structural force residual (Gauss-Markov)\n    "r_laser",  # laser altimeter (m²)\n)',
     ),
     "R6": (
         "nav/layout.py",
-        "T_YAW_CONSIDER, T_R_BETA0) = range(N_TUNE)",
-        "T_YAW_CONSIDER, T_R_BETA0, T_R_LASER) = range(N_TUNE)",
+        " T_MODEL_TAU) = range(N_TUNE)",
+        " T_MODEL_TAU, T_R_LASER) = range(N_TUNE)",
     ),
     "R7": (
         "nav/strapdown.py",
@@ -106,13 +106,13 @@ EDITS: dict[str, tuple[str, str, str]] = {
     # --- Add a state block
     "B1": (
         "nav/layout.py",
-        '"gyro_bias", "accel_bias", "gyro_scale", "wind", "baro_bias", "airspeed_scale", "rates",\n    "accel_scale", "mag_bias",\n)',
-        '"gyro_bias", "accel_bias", "gyro_scale", "wind", "baro_bias", "airspeed_scale", "rates",\n    "accel_scale", "mag_bias", "pitot_bias",\n)',
+        '"gyro_bias", "accel_bias", "gyro_scale", "wind", "baro_bias", "airspeed_scale", "rates",\n    "accel_scale", "mag_bias", "model_force",\n)',
+        '"gyro_bias", "accel_bias", "gyro_scale", "wind", "baro_bias", "airspeed_scale", "rates",\n    "accel_scale", "mag_bias", "model_force", "pitot_bias",\n)',
     ),
     "B2": (
         "nav/layout.py",
-        " B_ACCEL_SCALE, B_MAG_BIAS) = range(N_SLOTS)",
-        " B_ACCEL_SCALE, B_MAG_BIAS, B_PITOT_BIAS) = range(N_SLOTS)",
+        " B_ACCEL_SCALE, B_MAG_BIAS, B_MODEL_FORCE) = range(N_SLOTS)",
+        " B_ACCEL_SCALE, B_MAG_BIAS, B_MODEL_FORCE, B_PITOT_BIAS) = range(N_SLOTS)",
     ),
     "B3": (
         "nav/registry.py",

@@ -8,34 +8,18 @@ import numpy as np
 import pytest
 
 from man_sim.core.airframe import default_xml, load_airframe
-from man_sim.nav.vdm import VDM, aero_hat_nb, thrust_nb
+from man_sim.flight.excite import LOAD_LOG, VDM_LOG, excite, trimmed
+from man_sim.flight.fdm import KT
+from man_sim.nav.vdm import VDM, thrust_nb
+from man_sim.study.fidelity import vdm_loads
 from tests.conftest import one_step_residuals
 from tests.reference import forces_moments
 
 _PROPS = (
-    "aero/alpha-rad",
-    "aero/beta-rad",
-    "velocities/vt-fps",
-    "atmosphere/rho-slugs_ft3",
-    "aero/qbar-psf",
-    "aero/ci2vel",
-    "aero/bi2vel",
-    "man/aero/p-rad_sec",
-    "man/aero/q-rad_sec",
-    "man/aero/r-rad_sec",
-    "fcs/elevator-pos-rad",
-    "fcs/aileron-pos-rad",
-    "fcs/rudder-pos-rad",
-    "fcs/throttle-pos-norm",
-    "forces/fbx-aero-lbs",
-    "forces/fby-aero-lbs",
-    "forces/fbz-aero-lbs",
-    "moments/l-aero-lbsft",
-    "moments/m-aero-lbsft",
-    "moments/n-aero-lbsft",
-    "forces/fbx-external-lbs",
-    "forces/fby-external-lbs",
-    "forces/fbz-external-lbs",
+    VDM_LOG
+    + ("velocities/vt-fps", "atmosphere/rho-slugs_ft3", "fcs/throttle-pos-norm")
+    + LOAD_LOG
+    + ("forces/fbx-external-lbs", "forces/fby-external-lbs", "forces/fbz-external-lbs")
 )
 
 
@@ -43,16 +27,7 @@ _PROPS = (
 def jsb_log():
     """2 s of JSBSim at 400 Hz from trim with surface doublets, throttle steps and turbulence
     rates written to man/turb/* (so the air-relative rates differ from the body rates)."""
-    from man_sim.app.contract import excite
-    from man_sim.flight.fdm import make_fdm
-
-    fdm = make_fdm(default_xml(), 1 / 400)
-    fdm["ic/terrain-elevation-ft"] = 1000
-    fdm["ic/h-agl-ft"] = 330
-    fdm["ic/vt-kts"] = 48
-    fdm.run_ic()
-    fdm.do_trim(0)
-    return excite(fdm, _PROPS)
+    return excite(trimmed(default_xml(), 48 * KT), _PROPS)
 
 
 def _rel(a, b):
@@ -70,26 +45,8 @@ def test_aero_forces_moments_match_jsbsim(jsb_log):
 
     L = jsb_log
     af = load_airframe(default_xml())
-    cv, pv = af.coeff_vector(), af.params_vector()
     assert np.std(L["aero/beta-rad"]) > 1e-3 and np.std(L["man/aero/r-rad_sec"]) > 1e-2
-    out = np.array(
-        [
-            aero_hat_nb(
-                cv,
-                pv,
-                L["aero/qbar-psf"][k] * PSF,
-                L["aero/alpha-rad"][k],
-                L["aero/beta-rad"][k],
-                L["aero/bi2vel"][k - 1] * L["man/aero/p-rad_sec"][k],
-                L["aero/ci2vel"][k - 1] * L["man/aero/q-rad_sec"][k],
-                L["aero/bi2vel"][k - 1] * L["man/aero/r-rad_sec"][k],
-                L["fcs/elevator-pos-rad"][k],
-                L["fcs/aileron-pos-rad"][k],
-                L["fcs/rudder-pos-rad"][k],
-            )
-            for k in range(1, len(L["aero/qbar-psf"]))
-        ]
-    )
+    out = vdm_loads(af, L)
     for i, (name, scale) in enumerate(
         (
             ("forces/fbx-aero-lbs", LBF),

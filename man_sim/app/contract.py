@@ -23,7 +23,6 @@ aircraft cannot fly the pipeline.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -32,8 +31,9 @@ import numpy as np
 from man_sim.core import paths
 from man_sim.core.airframe import COEFF_NAMES, load_airframe
 from man_sim.core.errors import ConfigError
-from man_sim.flight.fdm import FT, KT, LBF, PSF, make_fdm
-from man_sim.nav.vdm import aero_hat_nb
+from man_sim.flight.fdm import make_fdm
+from man_sim.flight.truth_model import truth_xml
+from man_sim.study.fidelity import LOADS, excited_loads, structural_residual
 
 #: The properties the flight loop and the aerodynamics need, by purpose.
 PROPERTIES: dict[str, tuple[str, ...]] = {
@@ -90,100 +90,23 @@ class Finding:
     message: str
 
 
-#: What :func:`excite` logs by default: air data, surfaces, aerodynamic forces and moments.
-EXCITE_LOG = (
-    "aero/alpha-rad",
-    "aero/beta-rad",
-    "aero/qbar-psf",
-    "aero/ci2vel",
-    "aero/bi2vel",
-    "man/aero/p-rad_sec",
-    "man/aero/q-rad_sec",
-    "man/aero/r-rad_sec",
-    "fcs/elevator-pos-rad",
-    "fcs/aileron-pos-rad",
-    "fcs/rudder-pos-rad",
-    "forces/fbx-aero-lbs",
-    "forces/fby-aero-lbs",
-    "forces/fbz-aero-lbs",
-    "moments/l-aero-lbsft",
-    "moments/m-aero-lbsft",
-    "moments/n-aero-lbsft",
-)
-
-
-def excite(fdm, names=EXCITE_LOG, n: int = 800, pulse: tuple[float, float] | None = None):
-    """``n`` steps at the FDM's rate from trim with surface and throttle excitation and
-    turbulence rates (so the air-relative rates differ from the body rates); returns the log of
-    the properties ``names`` as ``{name: array}``. Pilot offsets: elevator 0.1 sin 4t, aileron
-    0.2 sin 3t, rudder 0.15 sin(2t + 1), throttle +0.1 after 1 s; man/turb p, q, r = 0.05 sin 5t,
-    0.02 sin 6t, 0.03 cos 7t rad/s. ``pulse = (t0, t1)``: elevator 0.3 and full aileron inside
-    that window (drives surfaces into their stops)."""
-    dt = fdm.get_delta_t()
-    rows = []
-    for k in range(n):
-        t = k * dt
-        hit = pulse is not None and pulse[0] < t < pulse[1]
-        fdm["man/script/elevator-offset-norm"] = 0.3 if hit else 0.1 * math.sin(4 * t)
-        fdm["man/script/aileron-offset-norm"] = 1.0 if hit else 0.2 * math.sin(3 * t)
-        fdm["man/script/rudder-offset-norm"] = 0.15 * math.sin(2 * t + 1)
-        fdm["man/script/throttle-offset-norm"] = 0.1 if t > 1 else 0.0
-        fdm["man/turb/p-rad_sec"] = 0.05 * math.sin(5 * t)
-        fdm["man/turb/q-rad_sec"] = 0.02 * math.sin(6 * t)
-        fdm["man/turb/r-rad_sec"] = 0.03 * math.cos(7 * t)
-        fdm.run()
-        rows.append([fdm[p] for p in names])
-    return dict(zip(names, np.asarray(rows).T, strict=True))
-
-
 def vdm_vs_jsbsim(xml: Path, airspeed_mps: float = 25.0) -> dict[str, float]:
     """Largest relative difference of the VDM's aerodynamic forces and moments from JSBSim's
-    over 2 s of excited flight from trim at ``airspeed_mps``, per component. JSBSim forms the
-    rate terms with the previous frame's c/2V, b/2V; so does this comparison."""
-    fdm = make_fdm(xml, 1 / 400)
-    fdm["ic/terrain-elevation-ft"] = 1000
-    fdm["ic/h-agl-ft"] = 330
-    fdm["ic/vt-kts"] = airspeed_mps / KT
-    fdm.run_ic()
-    fdm.do_trim(0)
-    L = excite(fdm)
-    af = load_airframe(xml)
-    cv, pv = af.coeff_vector(), af.params_vector()
-    out = np.array(
-        [
-            aero_hat_nb(
-                cv,
-                pv,
-                L["aero/qbar-psf"][k] * PSF,
-                L["aero/alpha-rad"][k],
-                L["aero/beta-rad"][k],
-                L["aero/bi2vel"][k - 1] * L["man/aero/p-rad_sec"][k],
-                L["aero/ci2vel"][k - 1] * L["man/aero/q-rad_sec"][k],
-                L["aero/bi2vel"][k - 1] * L["man/aero/r-rad_sec"][k],
-                L["fcs/elevator-pos-rad"][k],
-                L["fcs/aileron-pos-rad"][k],
-                L["fcs/rudder-pos-rad"][k],
-            )
-            for k in range(1, len(L["aero/qbar-psf"]))
-        ]
-    )
-    res = {}
-    for i, (name, scale) in enumerate(
-        (("X", LBF), ("Y", LBF), ("Z", LBF), ("L", LBF * FT), ("M", LBF * FT), ("N", LBF * FT))
-    ):
-        prop = (
-            ("forces/fb" + name.lower() + "-aero-lbs")
-            if i < 3
-            else ("moments/" + name.lower() + "-aero-lbsft")
-        )
-        ref = L[prop][1:] * scale
-        res[name] = float(np.abs(out[:, i] - ref).max() / max(np.abs(ref).max(), 1e-12))
-    return res
+    over 2 s of excited flight from trim at ``airspeed_mps``, per component
+    (:func:`man_sim.study.fidelity.excited_loads`)."""
+    ref, vdm = excited_loads(xml, xml, airspeed_mps)
+    scale = np.maximum(np.abs(ref).max(axis=0), 1e-12)
+    return dict(zip(LOADS, (np.abs(vdm - ref).max(axis=0) / scale).tolist(), strict=True))
 
 
-def check(name: str | Path, airspeed_mps: float = 25.0) -> tuple[Path | None, list[Finding]]:
+def check(
+    name: str | Path, airspeed_mps: float = 25.0, truth: str = "linear"
+) -> tuple[Path | None, list[Finding]]:
     """Check aircraft ``name`` (a name on the search path, a folder, or an XML) against the
-    contract; returns (its XML or None, the findings in order)."""
+    contract; returns (its XML or None, the findings in order). With ``truth`` other than
+    ``linear`` it also reports the VDM's *structural* residual against that truth
+    (:func:`man_sim.study.fidelity.structural_residual`: what a filter is told of its linear
+    model), a finding, not a failure."""
     out: list[Finding] = []
     p = Path(name)
     if p.is_dir():
@@ -248,6 +171,21 @@ def check(name: str | Path, airspeed_mps: float = 25.0) -> tuple[Path | None, li
             f"(tolerance {TOLERANCE:g}, 2 s from trim at {airspeed_mps:g} m/s)",
         )
     )
+    if truth != "linear" and level == "ok":
+        try:
+            res = structural_residual(truth_xml(xml, truth), xml, airspeed_mps)
+        except ConfigError as err:
+            return xml, out + [Finding("error", f"truth {truth}", str(err))]
+        f = ", ".join(f"{k} {res[k]:.3g}" for k in LOADS[:3])
+        m = ", ".join(f"{k} {res[k]:.3g}" for k in LOADS[3:])
+        out.append(
+            Finding(
+                "ok",
+                f"structural residual vs truth {truth}",
+                f"RMS specific force {f} m/s², moments {m} N·m (2 s from trim at "
+                f"{airspeed_mps:g} m/s): the σ of the filter's model-error block",
+            )
+        )
     return xml, out
 
 

@@ -49,11 +49,11 @@ WS_FX, WS_FY, WS_FZ, WS_TAS, WS_ALPHA, WS_BETA = range(6)
 #: Block slots in the kernel's ``lay`` vector (the offset of the block's first state, or -1).
 BLOCK_SLOTS: tuple[str, ...] = (
     "gyro_bias", "accel_bias", "gyro_scale", "wind", "baro_bias", "airspeed_scale", "rates",
-    "accel_scale", "mag_bias",
+    "accel_scale", "mag_bias", "model_force",
 )
 N_SLOTS = len(BLOCK_SLOTS)
 (B_GYRO_BIAS, B_ACCEL_BIAS, B_GYRO_SCALE, B_WIND, B_BARO_BIAS, B_AIRSPEED_SCALE, B_RATES,
- B_ACCEL_SCALE, B_MAG_BIAS) = range(N_SLOTS)
+ B_ACCEL_SCALE, B_MAG_BIAS, B_MODEL_FORCE) = range(N_SLOTS)
 
 # ---------------------------------------------------------------- strapdown measurement rows
 #: Row kinds of the strapdown formulation, with their sizes, in packing order.
@@ -99,11 +99,13 @@ TUNE_NAMES: tuple[str, ...] = (
     "wind_mean_tau",  # time constant (s) of w̄, the GPS-phase running mean of the wind estimate
     "yaw_consider",  # 1: yaw is a Schmidt consider state of the outage updates (see strapdown)
     "r_beta0",  # synthetic sideslip (rad²)
+    "model_tau",  # correlation time (s) of the VDM's structural force residual (Gauss-Markov)
 )
 N_TUNE = len(TUNE_NAMES)
 (T_R_FX, T_R_FY, T_R_FZ, T_VDM_K, T_R_TAS, T_R_ALPHA, T_R_BETA, T_R_BARO, T_R_MAG, T_R_GPS_LAT, T_R_GPS_LON,
  T_R_GPS_H, T_R_GPS_V, T_ACCEL_SF_Q, T_ACCEL_SF_R, T_ACCEL_SF_TAU, T_WIND_SIGMA2_K, T_FORCE_GATE, T_TURB_X, T_TURB_Y,
- T_TURB_Z, T_WIND_GM_TAU_H, T_WIND_GM_TAU_V, T_WIND_GM_VAR_H, T_WIND_GM_VAR_V, T_WIND_MEAN_TAU, T_YAW_CONSIDER, T_R_BETA0) = range(N_TUNE)
+ T_TURB_Z, T_WIND_GM_TAU_H, T_WIND_GM_TAU_V, T_WIND_GM_VAR_H, T_WIND_GM_VAR_V, T_WIND_MEAN_TAU, T_YAW_CONSIDER, T_R_BETA0,
+ T_MODEL_TAU) = range(N_TUNE)
 
 # ---------------------------------------------------------------- thesis formulation
 #: Thesis state (eq. 2.35): the navigation state plus the rate states p, q, r (rad/s).

@@ -117,7 +117,7 @@ class StrapdownInputs:
 
 def run_strapdown(
     inputs: StrapdownInputs,
-    arch: str,
+    arch: str | registry.Architecture,
     airframe: Airframe,
     x0,
     P0,
@@ -131,7 +131,9 @@ def run_strapdown(
     Parameters
     ----------
     inputs : :class:`StrapdownInputs`
-    arch : a ``strapdown`` name of :data:`man_sim.nav.registry.ARCHITECTURES`
+    arch : a ``strapdown`` name of :data:`man_sim.nav.registry.ARCHITECTURES`, or such an
+        :class:`~man_sim.nav.registry.Architecture` (e.g. one
+        :meth:`~man_sim.nav.registry.Architecture.with_model_error` returned)
     airframe : the VDM's :class:`~man_sim.core.airframe.Airframe` (perturbed for coefficient error)
     x0 : (n,) initial state in the architecture's layout; P0 : (n,) variances or (n, n)
     tun : :class:`~man_sim.nav.tuning.Tuning` from :func:`man_sim.nav.tuning.derive`
@@ -141,7 +143,8 @@ def run_strapdown(
         from the start, for a filter that never had GPS); the ``ALWAYS_CONSIDER`` blocks of
         :mod:`man_sim.nav.registry` are frozen from the start whatever it is
     """
-    a = registry.get(arch)
+    a = arch if isinstance(arch, registry.Architecture) else registry.get(arch)
+    arch = a.name
     if a.formulation != "strapdown":
         raise ValueError(f"{arch!r} is a {a.formulation} architecture: use run_man")
     n = a.n

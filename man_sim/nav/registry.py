@@ -27,7 +27,7 @@ propagation loop, a slot in :data:`man_sim.nav.layout.BLOCK_SLOTS` and its P0/Q 
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import cached_property
 
 import numpy as np
@@ -93,6 +93,11 @@ BLOCKS: dict[str, Block] = {
         Block("mag_bias", _xyz("bm"), ("-",) * 3,
               "magnetometer bias in units of the Earth field, m~/‖mⁿ‖ = C_n^b mⁿ/‖mⁿ‖ + b_m "
               "(hard-iron residual; random constant with a slow drift)", L.B_MAG_BIAS),
+        Block("model_force", _xyz("df"), ("m/s^2",) * 3,
+              "the VDM's structural specific-force residual, body axes: f~ = F_VDM/m + δf + b_a "
+              "(first-order Gauss-Markov of the told structural σ and τ; carried by every "
+              "VDM filter told that its linear model is not the aircraft's, "
+              ":meth:`Architecture.with_model_error`)", L.B_MODEL_FORCE),
         # <recipe: a new block>
     )
 }
@@ -271,6 +276,20 @@ class Architecture:
 
     def uses(self, row: str) -> bool:
         return row in self.rows
+
+    @property
+    def uses_vdm(self) -> bool:
+        """The filter runs the VDM: a thesis filter, or a strapdown one with the force rows."""
+        return self.formulation == "thesis" or self.uses("force")
+
+    def with_model_error(self) -> Architecture:
+        """This filter with the VDM model-error block ``model_force`` (:data:`BLOCKS`), the
+        same name and rows: what a VDM filter runs as when it is told that its model has a
+        structural residual (:class:`man_sim.nav.tuning.Expectation`). A filter without the
+        force rows, or one that has the block, is returned as it is."""
+        if not self.uses("force") or "model_force" in self.blocks:
+            return self
+        return replace(self, blocks=self.blocks + ("model_force",))
 
 
 _NAV, _BIAS = ("nav",), ("gyro_bias", "accel_bias")

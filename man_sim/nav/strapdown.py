@@ -22,7 +22,7 @@ Per filter step k (interval (t[k-1], t[k]], dt), with Merwe sigma points χ of (
      the VDM's specific force averaged over the interval's two ends (the trapezoid: an
      end-point model would leave ½dt·Ḟ)::
 
-         h = F̄ + m_a F̄_z + b_a,   F̄ = ½ [F_VDM(χ_{k-1}, δ_{k-1}, ρ_{k-1}) + F_VDM(χ_f, δ_k, ρ_k)]/m
+         h = F̄ + m_a F̄_z + b_a + δf,   F̄ = ½ [F_VDM(χ_{k-1}, δ_{k-1}, ρ_{k-1}) + F_VDM(χ_f, δ_k, ρ_k)]/m
          F_VDM(χ, δ, ρ) = F(v_air^b, ω − C_n^b ω_ie^n, δ, ρ),   v_air^b = C_n^b (vⁿ − wⁿ)
 
      with F the aerodynamic + thrust force of :mod:`man_sim.nav.vdm` (the aircraft XML's own
@@ -30,7 +30,9 @@ Per filter step k (interval (t[k-1], t[k]], dt), with Merwe sigma points χ of (
      VDM as a model of what the accelerometers must read: it constrains the air-relative velocity (V from the
      axial balance, α from lift, β from side force) and, through the INS, tilt and wind. A
      sample whose normalised innovation exceeds the χ²(3) gate (control steps inside the
-     interval) is left out, at most :data:`GATE_RUN` steps in a row.
+     interval) is left out, at most :data:`GATE_RUN` steps in a row. δf is the VDM's
+     structural residual, a Gauss-Markov block (``model_force``) of a filter told that its
+     linear model is not the aircraft's (:func:`model_error_decay`).
    * ``air``: pitot V~ = (1 + s) V, vanes α, β of v_air^b (thesis eq. 2.38-2.40 in its
      measured coordinates, so the noise is diagonal);
    * ``baro``: h + b_baro (thesis eq. 2.41); ``mag``: C_n^b mⁿ/|mⁿ|; ``gps``: lat, lon, h, vⁿ
@@ -593,6 +595,25 @@ def wind_pull(k, dt, inp, cfg, x, P, w):
 
 
 @inner
+def model_error_decay(dt, cfg, x, P):
+    """The VDM model-error block δf as a first-order Gauss-Markov process (Gelb 1974 §3.8):
+    δf_k = φ δf_(k-1) + η, φ = e^(−dt/τ), Var η = σ²(1 − φ²) (in ``cfg.qd``, from the tuning).
+    δf drives no state, so the transition is applied to the posterior before the sigma points
+    are drawn: x_δ ← φ x_δ, the block's rows and columns of P scaled by φ (its own block by φ²);
+    the predict then carries it as a static block and adds the Q."""
+    imf = cfg.lay[L.B_MODEL_FORCE]
+    if imf < 0:
+        return
+    phi = math.exp(-dt / cfg.tune[L.T_MODEL_TAU])
+    n = x.shape[0]
+    for i in range(imf, imf + 3):
+        x[i] *= phi
+        for j in range(n):
+            P[i, j] *= phi
+            P[j, i] *= phi
+
+
+@inner
 def rows_this_step(k, inp, cfg, w):
     """w.use: the row kinds fused at step k — those the architecture fuses (``cfg.flags``) whose
     every row has a sample (a finite ``inp.z``; the force rows have one from step 1 on)."""
@@ -649,7 +670,8 @@ def h_pitot(V, Sf, s, lay):
 @inlined
 def h_force(fx, fy, fz, fpx, fpy, fpz, Sf, s, lay):
     """Specific force over the interval: the trapezoid of the VDM at the prior point (``fp*``)
-    and at this one (``f*``), plus m_a F̄_z and b_a (module docstring)."""
+    and at this one (``f*``), plus m_a F̄_z, b_a and the structural residual δf (module
+    docstring)."""
     fx = 0.5 * (fx + fpx)
     fy = 0.5 * (fy + fpy)
     fz = 0.5 * (fz + fpz)
@@ -665,6 +687,11 @@ def h_force(fx, fy, fz, fpx, fpy, fpz, Sf, s, lay):
         fx += Sf[s, iba]
         fy += Sf[s, iba + 1]
         fz += Sf[s, iba + 2]
+    imf = lay[L.B_MODEL_FORCE]
+    if imf >= 0:  # the VDM's structural residual δf
+        fx += Sf[s, imf]
+        fy += Sf[s, imf + 1]
+        fz += Sf[s, imf + 2]
     return fx, fy, fz
 
 
@@ -1000,7 +1027,7 @@ def strapdown_kernel(inp, model, cfg, x0, P0):
     navigation block of P every ``cfg.dec`` steps, the innovations (N, M_MAX) by
     :data:`~man_sim.nav.layout.MEAS_NAMES`; ``code`` :data:`OK`, :data:`BAD_P`,
     :data:`BAD_S` or :data:`NON_FINITE` at step ``k_fail``; ``n_gated`` the force samples the
-    innovation gate left out. Each step: sigma points, :func:`propagate_points`,
+    innovation gate left out. Each step: :func:`model_error_decay`, sigma points, :func:`propagate_points`,
     :func:`accel_scale_q`, :func:`wind_pull`, the predict (:func:`~man_sim.nav.ukf.
     predict_static_nb`), :func:`rows_this_step`, :func:`measure_points`, :func:`measurements`,
     the update between :func:`freeze` and :func:`restore`, :func:`wind_mean`,
@@ -1032,6 +1059,7 @@ def strapdown_kernel(inp, model, cfg, x0, P0):
         w.Qk[i] = cfg.qd[i]
     for k in range(1, N):
         dt = t[k] - t[k - 1]
+        model_error_decay(dt, cfg, x, P)
         if not sigma_points_lapack_nb(x, P, cfg.lam, w.U, w.Sg):
             return X, Pd, P9, INN, BAD_P, k, w.stat[ST_N_GATED]
         propagate_points(k, dt, inp, model, cfg, x, w)

@@ -95,6 +95,10 @@ FORCE_FLOOR = 0.001
 FORCE_GATE = 25.9
 #: Correlation times (s) of the errors the filter does not estimate (see module docstring).
 TAU_VDM = 10.0
+#: Correlation time (s) of the VDM's structural force residual (the ``model_force`` block's
+#: Gauss-Markov τ): the residual of a linear model follows the flight condition, which changes
+#: between legs and turns, as for the coefficient error (:data:`TAU_VDM`).
+TAU_MODEL_FORCE = TAU_VDM
 TAU_ACCEL_SCALE = 0.5
 TAU_ACCEL_MEAN = 5.0
 #: Correlation time (s) of the magnetometer residuals that move with attitude and power (soft
@@ -164,7 +168,10 @@ class Expectation:
     correlation times L/V (s); ``gps_start`` — the filter fuses GPS from t = 0 (else it starts
     from the truth, GPS denied); ``horizon_s`` — see the module docstring; ``airspeed_mps`` —
     the trim airspeed the sortie flies at (m/s: the scale of a pitot scale-factor error the
-    filter does not estimate).
+    filter does not estimate); ``vdm_structural`` — the RMS structural specific-force residual
+    of its linear VDM per body axis (m/s²: what ``check-aircraft --truth`` measures,
+    :func:`man_sim.study.fidelity.structural_sigma`; 0 when the VDM is the aircraft's own
+    model), the σ of the ``model_force`` block.
     """
 
     vdm_error_pct: float = 0.0
@@ -174,6 +181,7 @@ class Expectation:
     gps_start: bool = True
     horizon_s: float = HORIZON_S
     airspeed_mps: float = 25.0
+    vdm_structural: tuple[float, float, float] = (0.0, 0.0, 0.0)
 
 
 @dataclass
@@ -258,6 +266,11 @@ def derive(arch, grade, sensors, expect: Expectation, dt: float, lat0: float, h0
         b2 = np.square(np.asarray(mag.bias, float)) + mag.bias_sigma**2 + MAG_BIAS_SIGMA0**2
         p0[s] = np.sqrt(b2) / (float(np.linalg.norm(mag.field_ned)) or 1.0)
         q[s] = p0[s] ** 2 / MAG_BIAS_DRIFT_T * dt
+    if arch.has("model_force"):
+        s = lay.block("model_force")
+        sig = np.asarray(expect.vdm_structural, float)
+        p0[s] = sig
+        q[s] = sig**2 * (1.0 - math.exp(-2.0 * dt / TAU_MODEL_FORCE))
     # <recipe: the P0 and Q of a new block>
     p0 = np.maximum(p0, math.sqrt(VAR_FLOOR))
     q = np.maximum(q, VAR_FLOOR)
@@ -325,6 +338,7 @@ def derive(arch, grade, sensors, expect: Expectation, dt: float, lat0: float, h0
     t[L.T_R_GPS_H] = max(gps.pos_sigma_v, 1e-2) ** 2
     t[L.T_R_GPS_V] = max(gps.vel_sigma, 1e-2) ** 2
     t[L.T_R_BETA0] = BETA0_SIGMA**2
+    t[L.T_MODEL_TAU] = TAU_MODEL_FORCE
     # <recipe: the noise of a new row kind>
     ka = 2.0 * TAU_ACCEL_SCALE / dt
     s2 = a.scale_factor**2 + 2.0 * a.misalignment**2
@@ -351,7 +365,13 @@ def derive(arch, grade, sensors, expect: Expectation, dt: float, lat0: float, h0
         "turb_sigma_told": list(expect.turb_sigma),
         "turb_tau_told": list(expect.turb_tau),
         "wind_psd": wind_psd(expect).tolist() if arch.has("wind") else None,
-        "correlation_s": {"vdm": TAU_VDM, "accel_scale": TAU_ACCEL_SCALE, "horizon": T},
+        "vdm_structural_told": list(expect.vdm_structural),
+        "correlation_s": {
+            "vdm": TAU_VDM,
+            "model_force": TAU_MODEL_FORCE,
+            "accel_scale": TAU_ACCEL_SCALE,
+            "horizon": T,
+        },
     }
     return Tuning(p0, q, t, mref / mn, notes)
 

@@ -43,10 +43,16 @@ SOURCE: dict[str, str] = {
 }
 #: Run-row columns of a filter's consistency (NaN for the references and for failed runs).
 CONSISTENCY_COLUMNS: tuple[str, ...] = ("nees", "nees_diag", "in3s_vel", "in3s_att")
+#: Run-row columns of the VDM's fidelity over the evaluation window (NaN for the references):
+#: ``vdm_residual``, the RMS of |f − F_VDM/m| (m/s²) at the truth state
+#: (:func:`man_sim.study.fidelity.force_residual`).
+MODEL_COLUMNS: tuple[str, ...] = ("vdm_residual",)
 #: Every metric column of a run row: the four metrics, their ``_rms`` and ``_max``, then the
-#: consistency columns (what a study's ``outputs.metrics`` may list).
+#: consistency and model columns (what a study's ``outputs.metrics`` may list).
 ROW_METRICS: tuple[str, ...] = (
-    tuple(m + s for m in METRICS for s in ("", "_rms", "_max")) + CONSISTENCY_COLUMNS
+    tuple(m + s for m in METRICS for s in ("", "_rms", "_max"))
+    + CONSISTENCY_COLUMNS
+    + MODEL_COLUMNS
 )
 #: Per-state error columns of :func:`errors` (m, m, m, m/s ×3, deg ×3).
 COMPONENTS: tuple[str, ...] = ("dn", "de", "dd", "dvn", "dve", "dvd", "droll", "dpitch", "dyaw")

@@ -42,10 +42,11 @@ from man_sim.nav.floor import air_data_floor
 from man_sim.nav.gpsins import GpsInsNoise, gps_inputs
 from man_sim.nav.ins import run_ins
 from man_sim.nav.man import ManInputs, StrapdownInputs, run_man, run_strapdown
+from man_sim.nav.registry import Architecture
 from man_sim.nav.start import Start, start_state
 from man_sim.nav.tuning import Tuning, derive, thesis_tuning
 from man_sim.sensors import synthesize
-from man_sim.study import metrics
+from man_sim.study import fidelity, metrics
 from man_sim.study.inputs import NavInputs, nav_inputs
 from man_sim.study.keys import RunKey, Settings, root_seed
 from man_sim.study.runspec import (
@@ -173,7 +174,7 @@ def _fail_row(row: dict, status: str, message: str) -> dict:
     for m in metrics.METRICS:
         for s in ("", "_rms", "_max"):
             row.setdefault(m + s, math.nan)
-    for c in metrics.CONSISTENCY_COLUMNS:
+    for c in metrics.CONSISTENCY_COLUMNS + metrics.MODEL_COLUMNS:
         row.setdefault(c, math.nan)
     return row
 
@@ -225,6 +226,9 @@ def run_one(
         inp = nav_inputs(truth, log, spec.control_delay_s)
         st = start_for(spec, inp, log)
         out = navigate(spec, inp, st)
+        resid = None
+        if spec.airframe is not None and spec.key.architecture.uses_vdm:
+            resid = (truth.col("t"), fidelity.force_residual(truth, spec.airframe))
     except KeyboardInterrupt:
         raise
     except Exception as exc:  # a failing run is a row, never a crash of the sweep
@@ -233,13 +237,21 @@ def run_one(
         row = _fail_row(row, "error", msg)
         row["wall_s"] = time.perf_counter() - wall0
         return RunResult(row, empty)
-    return _reduce(row, spec, inp, st, out, keep_solution, wall0)
+    return _reduce(row, spec, inp, st, out, keep_solution, wall0, resid)
 
 
 def _reduce(
-    row, spec: RunSpec, inp: NavInputs, st: Start, out: NavOut, keep_solution: bool, wall0: float
+    row,
+    spec: RunSpec,
+    inp: NavInputs,
+    st: Start,
+    out: NavOut,
+    keep_solution: bool,
+    wall0: float,
+    resid: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> RunResult:
-    """The run row's metrics, the 1 Hz series and (on request) the solution frame."""
+    """The run row's metrics, the 1 Hz series and (on request) the solution frame; ``resid``
+    (truth times, |f − F_VDM/m|) gives ``vdm_residual`` over the evaluation window."""
     k0 = st.k0
     t = inp.t[k0:]
     truth9 = inp.truth9[k0:]
@@ -250,6 +262,11 @@ def _reduce(
     row["start"] = st.source
     row["t_start"] = float(t[0])
     row["t_end"] = float(t[-1] if w1 is None else min(w1, t[-1]))
+    row["vdm_residual"] = math.nan
+    if resid is not None:
+        tr, r = resid
+        sel = (tr >= w0) & (tr <= row["t_end"]) & np.isfinite(r)
+        row["vdm_residual"] = float(np.sqrt(np.mean(r[sel] ** 2))) if sel.any() else math.nan
     nees_t = np.full(len(t), np.nan)
     row.update(dict.fromkeys(metrics.CONSISTENCY_COLUMNS, math.nan))
     if out.p_diag is not None:
@@ -332,7 +349,7 @@ class StrapdownProblem:
     """Everything one strapdown run needs, as :func:`man_sim.nav.man.run_strapdown` takes it."""
 
     inputs: StrapdownInputs
-    arch: str
+    arch: Architecture
     airframe: object
     x0: np.ndarray
     P0: np.ndarray
@@ -357,8 +374,11 @@ def strapdown_problem(spec: RunSpec, inp: NavInputs, st: Start) -> StrapdownProb
     """The strapdown run of ``spec`` from t = 0: raw increments (the filter calibrates the IMU
     itself while GPS is up; consider blocks freeze at the outage), all sensor rows, the truth
     at t = 0 as x0 and the derived tuning (:func:`man_sim.nav.tuning.derive`) of the nominal
-    grade and the told sensors."""
+    grade and the told sensors. A filter told that its VDM has a structural residual carries
+    the model-error block (:meth:`man_sim.nav.registry.Architecture.with_model_error`)."""
     arch = spec.key.architecture
+    if any(s > 0.0 for s in spec.expectation.vdm_structural):
+        arch = arch.with_model_error()
     scfg = spec.sensors_told
     t = inp.t
     mn = float(np.linalg.norm(scfg.mag.field_ned)) or 1.0
@@ -386,7 +406,7 @@ def strapdown_problem(spec: RunSpec, inp: NavInputs, st: Start) -> StrapdownProb
     )
     t_cons = float(t[st.k0]) if st.gps_start else -math.inf
     return StrapdownProblem(
-        si, arch.name, spec.airframe, x0, tun.p0**2, tun, spec.settings.sigma, t_cons
+        si, arch, spec.airframe, x0, tun.p0**2, tun, spec.settings.sigma, t_cons
     )
 
 

@@ -16,7 +16,8 @@ here, once, before the run starts; no later stage re-reads any of them:
 * the **VDM's airframe**: the aircraft XML perturbed by the run's ``vdm_error`` (random signs
   from the ``vdm`` stream) and by a sample's ``coeff.``/``group.`` parameters;
 * the **control delay** the VDM sees, and what the strapdown filter is **told**
-  (:class:`~man_sim.nav.tuning.Expectation`: its VDM error, the wind, the trim airspeed).
+  (:class:`~man_sim.nav.tuning.Expectation`: its VDM error, its linear model's structural
+  residual against the aircraft that flies, the wind, the trim airspeed).
 
 Random streams, from :func:`~man_sim.study.keys.root_seed` (study seed, scenario, seed):
 ``flight`` → the JSBSim/turbulence seed; ``sensors`` → :func:`man_sim.sensors.synthesize`
@@ -47,6 +48,7 @@ from man_sim.nav.tuning import Expectation
 from man_sim.sensors import ImuGrade, SensorConfig, aiding, resolve_grade
 from man_sim.sensors.mag import site_field
 from man_sim.study import design
+from man_sim.study.fidelity import structural_sigma
 from man_sim.study.keys import RunKey, Settings, root_seed
 
 
@@ -147,10 +149,19 @@ def sensor_dict(key: RunKey, settings: Settings, outage_s: float | None) -> dict
     return cfg
 
 
-def expectation(key: RunKey, settings: Settings, sc: Scenario, told_vdm_pct: float) -> Expectation:
+def expectation(
+    key: RunKey,
+    settings: Settings,
+    sc: Scenario,
+    told_vdm_pct: float,
+    structural: tuple[float, float, float] = (0.0, 0.0, 0.0),
+) -> Expectation:
     """What the strapdown filter is told (:class:`man_sim.nav.tuning.Expectation`).
 
-    VDM error: ``told_vdm_pct`` (``matched``) or 0 (``mismatched``). Wind: the scenario as the
+    VDM error: ``told_vdm_pct`` (``matched``) or 0 (``mismatched``), and the ``structural``
+    residual of its linear model against the aircraft that flies (m/s² per body axis,
+    :func:`man_sim.study.fidelity.structural_sigma`: what ``check-aircraft --truth`` measures
+    on an excitation from trim, not on the run's own flight; 0 for ``mismatched``). Wind: the scenario as the
     run flies it — the steady wind at the commanded height through the MIL-F-8785C shear law,
     and the Dryden σ_u, σ_w and L_u/V, L_w/V at that height
     (:func:`man_sim.flight.wind.dryden_params`); calm for ``mismatched``. The airspeed is the
@@ -179,7 +190,9 @@ def expectation(key: RunKey, settings: Settings, sc: Scenario, told_vdm_pct: flo
             d = dryden_params(h, w20)
             turb = (d["sig_u"], d["sig_w"])
             tau = (d["L_u"] / V, d["L_w"] / V)
-    return Expectation(told_vdm_pct, steady, turb, tau, gps_start, airspeed_mps=V)
+    return Expectation(
+        told_vdm_pct, steady, turb, tau, gps_start, airspeed_mps=V, vdm_structural=structural
+    )
 
 
 def airframe_for(
@@ -236,7 +249,12 @@ def resolve(key: RunKey, settings: Settings) -> RunSpec:
     airframe = None if arch.is_reference else airframe_for(key, settings, sc, root, pert)
     expect = None
     if arch.formulation == "strapdown":
-        expect = expectation(key, settings, sc, told_vdm)
+        structural = (0.0, 0.0, 0.0)
+        if settings.filter_told != "mismatched" and arch.uses("force"):
+            structural = structural_sigma(
+                flight_xml(key, sc, path), sc.aircraft_xml(path), sc.autopilot.airspeed_mps
+            )
+        expect = expectation(key, settings, sc, told_vdm, structural)
     return RunSpec(
         key=key,
         settings=settings,

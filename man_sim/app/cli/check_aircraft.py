@@ -2,13 +2,15 @@
 
 Lists every model part, property and coefficient the flight loop and the VDM need
 (:mod:`man_sim.app.contract`), says which are missing or malformed, compares the VDM's forces and
-moments with JSBSim's, and exits 2 when the aircraft cannot fly the pipeline (0 otherwise;
+moments with JSBSim's (``--truth nonlinear``: and reports the structural residual of its
+linear model against that truth), and exits 2 when the aircraft cannot fly the pipeline (0 otherwise;
 warnings, such as an absent derivative taken as zero, do not fail).
 """
 
 from __future__ import annotations
 
 from man_sim.app.contract import check, report
+from man_sim.flight.truth_model import TRUTHS
 
 
 def add_arguments(p) -> None:
@@ -19,10 +21,17 @@ def add_arguments(p) -> None:
         default=25.0,
         help="trim airspeed of the VDM-vs-JSBSim check, m/s (default 25)",
     )
+    p.add_argument(
+        "--truth",
+        choices=TRUTHS,
+        default="linear",
+        help="also report the VDM's structural residual against this truth (default linear: "
+        "none, the VDM is the file's own model)",
+    )
 
 
 def main(args) -> int:
-    _, findings = check(args.aircraft, args.airspeed)
+    _, findings = check(args.aircraft, args.airspeed, args.truth)
     print(report(findings))
     bad = [f for f in findings if f.level == "error"]
     print(

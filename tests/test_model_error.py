@@ -1,0 +1,118 @@
+"""The VDM's model error (issue 20, point 3): its structural residual against a richer truth,
+measured as ``check-aircraft --truth`` measures it, told to the filter, and carried by the
+``model_force`` Gauss-Markov block."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+from man_sim.core.airframe import default_xml, load_airframe
+from man_sim.flight.excite import excite, trimmed
+from man_sim.flight.truth_model import induced_drag_factor, truth_xml
+from man_sim.nav import registry
+from man_sim.nav.tuning import TAU_MODEL_FORCE, derive
+from man_sim.sensors import SensorConfig, resolve_grade
+from man_sim.study import fidelity
+from man_sim.study import pipeline as pl
+from man_sim.study.keys import RunKey, Settings
+from man_sim.study.runspec import resolve
+
+from .conftest import flown, strapdown_setup
+
+
+def test_the_structural_residual_is_the_induced_drag_the_vdm_lacks():
+    """Against the nonlinear truth the residual is JSBSim's induced drag, ΔD = q̄ S k C_L²,
+    rotated into body axes by α (ΔX = −ΔD cos α, ΔZ = −ΔD sin α; no side force, no moment): its
+    RMS over the same excitation from trim, divided by the mass, is what the filter is told."""
+    lin = default_xml()
+    nl = truth_xml(lin, "nonlinear")
+    k = induced_drag_factor(lin.read_text())
+    log = excite(trimmed(nl, 25.0), ("aero/qbar-psf", "aero/alpha-rad", "aero/coeff/CL-total"))
+    af = load_airframe(lin)
+    qbar = log["aero/qbar-psf"][1:] * 47.88025898033584
+    al, cl = log["aero/alpha-rad"][1:], log["aero/coeff/CL-total"][1:]
+    dd = qbar * af.S * k * cl * cl
+    want_x = math.sqrt(np.mean((dd * np.cos(al)) ** 2)) / af.mass
+    want_z = math.sqrt(np.mean((dd * np.sin(al)) ** 2)) / af.mass
+    got = fidelity.structural_residual(nl, lin, 25.0)
+    assert got["X"] == pytest.approx(want_x, rel=1e-3)
+    assert got["Z"] == pytest.approx(want_z, rel=1e-3)
+    assert got["Y"] < 1e-6 and max(got["L"], got["M"], got["N"]) < 1e-5
+    assert fidelity.structural_sigma(nl, lin, 25.0) == (got["X"], got["Y"], got["Z"])
+    assert fidelity.structural_sigma(lin, lin, 25.0) == (0.0, 0.0, 0.0)  # the file's own model
+
+
+def test_a_filter_is_told_the_structural_residual_and_carries_the_block_only_then():
+    """``truth: linear``: the filter is told 0 and has no model-error block (the ideal world
+    bit for bit); ``nonlinear``: told the measured σ, with the block's P0 = σ and the
+    Gauss-Markov Q = σ²(1 − e^(−2dt/τ)). A filter without the VDM's force rows has none."""
+    st = Settings()
+    lin = resolve(RunKey("racetrack_outage", 0, "full", "industrial"), st)
+    assert lin.expectation.vdm_structural == (0.0, 0.0, 0.0)
+    nl = resolve(RunKey("racetrack_outage", 0, "full", "industrial", truth="nonlinear"), st)
+    sig = np.array(nl.expectation.vdm_structural)
+    assert sig[0] > 0.1 and sig[2] > 0.01  # the Aerosonde's induced drag, m/s²
+    air = resolve(RunKey("racetrack_outage", 0, "airdata_ekf", "industrial", truth="nonlinear"), st)
+    assert air.expectation.vdm_structural == (0.0, 0.0, 0.0)
+    a = registry.get("full").with_model_error()
+    assert a.name == "full" and a.has("model_force") and a.n == registry.get("full").n + 3
+    assert registry.get("airdata_ekf").with_model_error() is registry.get("airdata_ekf")
+    tun = derive(a, resolve_grade("industrial"), SensorConfig(), nl.expectation, 0.01, 0.7, 400)
+    s = a.layout().block("model_force")
+    np.testing.assert_allclose(tun.p0[s], np.maximum(sig, 1e-10))
+    np.testing.assert_allclose(
+        tun.q[s], np.maximum(sig**2 * (1 - math.exp(-0.02 / TAU_MODEL_FORCE)), 1e-20)
+    )
+
+
+def test_the_sortie_residual_is_zero_for_the_files_own_model_and_the_drag_otherwise():
+    """``vdm_residual``'s series: |f − F_VDM/m| at the truth state is round-off on a sortie the
+    VDM's own file flew, and of the told σ's size on the nonlinear truth's."""
+    af = load_airframe(default_xml())
+    lin = fidelity.force_residual(flown("racetrack", 0, duration=20.0), af)
+    assert np.nanmax(lin) < 1e-5
+    key = RunKey("racetrack_outage", 0, "full", "industrial", truth="nonlinear")
+    _, truth, _ = pl.truth_for(key, Settings(duration_s=30.0))
+    r = fidelity.force_residual(truth, af)
+    sig = resolve(key, Settings()).expectation.vdm_structural
+    rms = float(np.sqrt(np.nanmean(r**2)))
+    assert 0.5 * math.hypot(*sig) < rms < 2.0 * math.hypot(*sig), (rms, sig)
+
+
+@pytest.mark.slow
+def test_the_block_is_learned_in_the_gps_phase_and_saves_full_at_0_percent():
+    """racetrack_outage, tactical, moderate wind, the nonlinear truth, 0 % coefficient error
+    told: δf_x's σ shrinks while GPS is fused (observable), stays bounded by the told σ in the
+    outage (a Gauss-Markov process, not a walk), the run is consistent and beats INS alone, and
+    without the block (the filter told its linear model is exact) it is several times worse."""
+    st = Settings()
+    key = RunKey("racetrack_outage", 0, "full", "tactical", 0.0, "moderate", truth="nonlinear")
+    spec, truth, inp, start = strapdown_setup(key, st)
+    prob = pl.strapdown_problem(spec, inp, start)
+    assert prob.arch.has("model_force")
+    res = prob.run()
+    assert res.status == "ok"
+    ix = prob.arch.layout().block("model_force").start
+    told = spec.expectation.vdm_structural[0]
+    k60 = int(np.searchsorted(res.t, 60.0))
+    sd = np.sqrt(res.P_diag[:, ix])
+    assert sd[k60] < 0.5 * told, (sd[0], sd[k60], told)
+    assert np.all(sd[k60:] <= told * (1 + 1e-9))
+    row = pl.run_one(key, st).row
+    ins = pl.run_one(dataclasses.replace(key, architecture="ins"), st).row
+    assert 0.33 <= row["nees"] <= 3.0, row["nees"]
+    assert row["hpos_drift"] < ins["hpos_drift"] and row["vel_drift"] < ins["vel_drift"]
+    exact = dataclasses.replace(
+        spec, expectation=dataclasses.replace(spec.expectation, vdm_structural=(0.0, 0.0, 0.0))
+    )
+    bare = pl.strapdown_problem(exact, inp, start)
+    assert not bare.arch.has("model_force")
+    rb = bare.run()
+    k = int(np.searchsorted(res.t, res.t[-1]))
+    err = np.hypot(*(res.x[k - 1, 3:5] - truth.data[["vn", "ve"]].to_numpy()[-1]))
+    err_b = np.hypot(*(rb.x[k - 1, 3:5] - truth.data[["vn", "ve"]].to_numpy()[-1]))
+    assert err < err_b / 3.0, (err, err_b)
