@@ -31,7 +31,10 @@ Everything is per filter step of ``dt`` s (variances in state/measurement units�
   order): w⁻ = w̄ + φ(w − w̄), φ = e^(−dt/τ), Q = σ_δ²(1 − φ²), with σ_δ² = σ²(1 + τ/(τ + τ_m))
   (the turbulence plus what of it the running mean still holds) + P_ww at the outage (w̄'s own
   error). A walk would let a filter without air data (``wind``) move velocity and wind
-  together without bound. In calm air (σ = 0) the walk stays.
+  together without bound. In calm air (σ = 0) the wind is a random constant, learned in the
+  GPS phase: a walk (the former floor of 1e-4 (m/s)²/s), with nothing to observe it in the
+  outage, let the wind estimate and the ground velocity wander together (measured on
+  ``racetrack_outage``, 3 seeds: ``full`` 7-24 m against ``baseline``'s 0.3-3.6 m).
 * **Time-correlated errors the filter does not estimate** are whitened by their correlation
   count: an error of σ correlated over τ, seen every dt, is entered as white noise of variance
   σ²·k with k = 2τ/dt, which gives the same low-frequency PSD (Gelb 1974 §4.5; Bar-Shalom et
@@ -110,7 +113,8 @@ HORIZON_S = 300.0
 #: Time constant (s) of w̄, the running mean of the wind estimate over the GPS phase, about
 #: which the outage wind is a Gauss-Markov process.
 TAU_WIND_MEAN = 20.0
-#: Mean-wind random walk in calm air ((m/s)²/s): lets the wind state follow a slow change.
+#: Mean-wind random walk beside the turbulence's ((m/s)²/s): lets the wind state follow a slow
+#: change of the mean wind (none in calm air, :func:`wind_psd`).
 WIND_Q_FLOOR = 1e-4
 #: Initial wind uncertainty (m/s) when the filter starts with GPS (it estimates it itself).
 WIND_SIGMA0_GPS = 10.0
@@ -198,8 +202,12 @@ class Tuning:
 
 
 def wind_psd(expect: Expectation) -> np.ndarray:
-    """(3,) random-walk PSD of the NED wind states ((m/s)²/s): 3σ²/τ (module docstring)."""
+    """(3,) random-walk PSD of the NED wind states ((m/s)²/s): 3σ²/τ plus
+    :data:`WIND_Q_FLOOR` (module docstring); 0 for a filter told calm air, whose wind is a
+    random constant."""
     (sh, sv), (th, tv) = expect.turb_sigma, expect.turb_tau
+    if sh <= 0 and sv <= 0:
+        return np.zeros(3)
     qh = 3.0 * sh * sh / th if sh > 0 else 0.0
     qv = 3.0 * sv * sv / tv if sv > 0 else 0.0
     return np.array([qh, qh, qv]) + WIND_Q_FLOOR
