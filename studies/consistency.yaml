@@ -9,11 +9,16 @@ description: NEES and 3-sigma containment of the strapdown baseline and full fil
 scenarios: [racetrack_outage]
 seeds: 10
 study_seed: 2026
+# Pinned to the ideal world (no aiding-sensor residual, the VDM the truth's own model): its
+# stored results (docs/results.md) are of that world; the default world is DEFAULT_WORLD
+# (man_sim/study/spec.py: calibrated + nonlinear).
 grid:
   architecture: [ins, baseline, full]
   imu_grade: [consumer, automotive, industrial, tactical]
   vdm_error: [0, 10]
   wind: [calm, moderate]
+  aiding: [ideal]
+  truth: [linear]
 outputs:
   tables: [vdm_error]
   metrics: [nees, in3s_vel, in3s_att, vel_drift, hpos_drift, att_err]

@@ -8,11 +8,15 @@ description: Thesis MAN architectures vs INS alone by IMU grade from an exact st
 scenarios: [racetrack]
 seeds: 5
 study_seed: 2026
+# The thesis' world: aiding sensors with no calibration residual and the VDM the truth's own
+# model (its numbers stay bit for bit).
 grid:
   architecture: [ins, thesis_baseline, thesis_airspeed, thesis_altimeter, thesis_airspeed_altimeter]
   imu_grade: [consumer, automotive, industrial, tactical]
   vdm_error: [0]
   wind: [calm]
+  aiding: [ideal]
+  truth: [linear]
 outputs:
   tables: [imu_grade]
   plots: [drift_vs_time, bars_per_grade]

@@ -9,11 +9,16 @@ description: Every MAN architecture vs INS alone and the air-data floor, 300 s G
 scenarios: [racetrack_outage]
 seeds: 10
 study_seed: 2026
+# Pinned to the ideal world (no aiding-sensor residual, the VDM the truth's own model): its
+# stored results (docs/results.md) are of that world; the default world is DEFAULT_WORLD
+# (man_sim/study/spec.py: calibrated + nonlinear).
 grid:
   architecture: [ins, floor, thesis_baseline, thesis_airspeed, thesis_altimeter, thesis_airspeed_altimeter, baseline, airspeed, altimeter, airspeed_altimeter, bias, wind, mag, full]
   imu_grade: [consumer, automotive, industrial, tactical]
   vdm_error: [0, 10]
   wind: [moderate]
+  aiding: [ideal]
+  truth: [linear]
 outputs:
   tables: [vdm_error, outage]
   metrics: [vel_drift, hpos_drift, alt_drift, att_err]

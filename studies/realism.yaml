@@ -16,6 +16,7 @@ grid:
   vdm_error: [0, 10]
   wind: [moderate]
   aiding: [ideal, calibrated, uncalibrated]
+  truth: [linear]
 outputs:
   tables: [vdm_error, imu_grade]
   metrics: [vel_drift, hpos_drift, att_err]

@@ -11,7 +11,7 @@ description: Morris screening of the aiding-sensor calibration residuals (full a
 scenarios: [racetrack_outage]
 seeds: 1
 study_seed: 2026
-grid: {architecture: [full, airdata_ekf], imu_grade: [tactical], vdm_error: [0], wind: [moderate], truth: [nonlinear]}
+grid: {architecture: [full, airdata_ekf], imu_grade: [tactical], vdm_error: [0], wind: [moderate], truth: [nonlinear], aiding: [ideal]}
 sensors: {mag: {field_ned: wmm}}
 design: {method: morris, trajectories: 8, levels: 4, seed: 11}
 parameters:

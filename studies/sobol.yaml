@@ -9,7 +9,10 @@ description: Sobol' indices of the VDM groups and sensor errors (full MAN filter
 scenarios: [racetrack_outage]
 seeds: 1
 study_seed: 2026
-grid: {architecture: [full], imu_grade: [industrial], vdm_error: [0], wind: [moderate]}
+# Pinned to the ideal world (no aiding-sensor residual, the VDM the truth's own model): its
+# stored results (docs/results.md) are of that world; the default world is DEFAULT_WORLD
+# (man_sim/study/spec.py: calibrated + nonlinear).
+grid: {architecture: [full], imu_grade: [industrial], vdm_error: [0], wind: [moderate], aiding: [ideal], truth: [linear]}
 design: {method: sobol, samples: 128, second_order: false, seed: 7}
 parameters:
   group.lift: {relative: [-0.2, 0.2]}

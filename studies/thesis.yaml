@@ -6,11 +6,15 @@ description: Full grid - architecture x IMU grade x VDM error x 10 seeds, plus I
 scenarios: [racetrack]
 seeds: 10
 study_seed: 2026
+# The thesis' world: aiding sensors with no calibration residual and the VDM the truth's own
+# model (its numbers stay bit for bit).
 grid:
   architecture: [ins, thesis_baseline, thesis_airspeed, thesis_altimeter, thesis_airspeed_altimeter]
   imu_grade: [automotive, industrial, tactical]
   vdm_error: [0, 5, 10, 20, 30]
   wind: [calm]
+  aiding: [ideal]
+  truth: [linear]
 vdm: {mode: random_sign}
 outputs:
   tables: [imu_grade, vdm_error]

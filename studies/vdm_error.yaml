@@ -8,11 +8,15 @@ description: Drift vs VDM coefficient error (0-30 %), industrial IMU, calm air, 
 scenarios: [racetrack]
 seeds: 5
 study_seed: 2026
+# The thesis' world: aiding sensors with no calibration residual and the VDM the truth's own
+# model (its numbers stay bit for bit).
 grid:
   architecture: [ins, thesis_baseline, thesis_airspeed_altimeter, baseline, airspeed_altimeter, bias, full]
   imu_grade: [industrial]
   vdm_error: [0, 5, 10, 20, 30]
   wind: [calm]
+  aiding: [ideal]
+  truth: [linear]
 vdm: {mode: random_sign}
 outputs:
   tables: [vdm_error]

@@ -8,11 +8,16 @@ description: Drift in calm air, turbulence alone and light/moderate/severe wind 
 scenarios: [racetrack_outage]
 seeds: 5
 study_seed: 2026
+# Pinned to the ideal world (no aiding-sensor residual, the VDM the truth's own model): its
+# stored results (docs/results.md) are of that world; the default world is DEFAULT_WORLD
+# (man_sim/study/spec.py: calibrated + nonlinear).
 grid:
   architecture: [ins, floor, thesis_baseline, baseline, wind, full]
   imu_grade: [industrial]
   vdm_error: [0]
   wind: [calm, turbulence, light, moderate, severe]
+  aiding: [ideal]
+  truth: [linear]
 outputs:
   tables: [imu_grade]
   metrics: [vel_drift, alt_drift, hpos_drift, att_err]

@@ -47,6 +47,7 @@ def test_sensors_are_the_runs_draws(tmp_path):
     from man_sim.sensors import SensorLog
     from man_sim.study.keys import RunKey, Settings
     from man_sim.study.pipeline import sensors_for
+    from man_sim.study.spec import DEFAULT_WORLD
 
     streams, path = man_sim.synthesize_sensors(
         "racetrack",
@@ -62,7 +63,8 @@ def test_sensors_are_the_runs_draws(tmp_path):
     assert len(imu) == 500 and imu["t"].iloc[-1] == pytest.approx(10.0)
     assert {"dtheta_x", "dv_z", "gyro_y", "accel_x"} <= set(imu.columns)
     log = sensors_for(
-        RunKey("racetrack", 0, "ins", "tactical", 0.0, "calm", 50.0), Settings(duration_s=10.0)
+        RunKey("racetrack", 0, "ins", "tactical", 0.0, "calm", 50.0, **DEFAULT_WORLD),
+        Settings(duration_s=10.0),
     )
     np.testing.assert_array_equal(imu["dv_x"].to_numpy(), log.imu_dv[:, 0])
     assert streams["gps"]["valid"].dtype == bool
@@ -72,6 +74,7 @@ def test_sensors_are_the_runs_draws(tmp_path):
 def test_navigate_is_the_pipeline_run(tmp_path):
     from man_sim.study.keys import RunKey, Settings
     from man_sim.study.pipeline import run_one
+    from man_sim.study.spec import DEFAULT_WORLD
 
     nav = man_sim.navigate(
         "racetrack",
@@ -84,7 +87,8 @@ def test_navigate_is_the_pipeline_run(tmp_path):
         out=tmp_path / "n",
     )
     ref = run_one(
-        RunKey("racetrack", 0, "baseline", "industrial", 5.0, "calm"), Settings(duration_s=15.0)
+        RunKey("racetrack", 0, "baseline", "industrial", 5.0, "calm", **DEFAULT_WORLD),
+        Settings(duration_s=15.0),
     ).row
     assert isinstance(nav.row, pd.Series) and nav.row["status"] == "ok"
     for m in ("vel_drift", "alt_drift", "hpos_drift", "att_err", "nees"):

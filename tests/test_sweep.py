@@ -399,8 +399,9 @@ def test_failing_runs_are_rows(tmp_path):
     bad = run_one(RunKey("racetrack", 0, "baseline", "no_such_grade"), Settings(duration_s=5)).row
     assert bad["status"] == "error" and "no_such_grade" in bad["message"]
     assert bad["vel_drift"] != bad["vel_drift"]  # NaN
-    # sigma points with kappa = -30: (n + λ) < 0, the first Cholesky fails -> diverged rows
-    p = _study(tmp_path, duration=5, errors="[0]", extra="sigma: {alpha: 1.0, kappa: -30}\n")
+    # sigma points with kappa = -60: (n + λ) < 0 for every filter here (n ≤ 31), the first
+    # Cholesky fails -> diverged rows
+    p = _study(tmp_path, duration=5, errors="[0]", extra="sigma: {alpha: 1.0, kappa: -60}\n")
     out = tmp_path / "o"
     assert sweep_main([str(p), "--out", str(out), "-q", "--jobs", "1"]) == 0
     runs = pd.read_parquet(out / "runs.parquet")

@@ -45,7 +45,7 @@ from man_sim.study import plots
 from man_sim.study.pipeline import run_one, sensors_for, truth_for
 from man_sim.study.runner import new_outdir, sweep
 from man_sim.study.runspec import resolve, scenario_for
-from man_sim.study.spec import RunRequest, load_study, request
+from man_sim.study.spec import DEFAULT_WORLD, RunRequest, load_study, request
 from man_sim.study.tables import run_metric_table
 from man_sim.study.warm import needed, warm
 
@@ -134,7 +134,8 @@ class Navigation:
     #: The filter's run row (as a sweep writes it): axes, seeds, ``status``, ``message``,
     #: ``vel_drift`` (m/s), ``alt_drift`` (m), ``hpos_drift`` (m), ``att_err`` (deg) at the end
     #: of the evaluation window, their ``_rms`` and ``_max``, ``nees`` (per state),
-    #: ``in3s_vel``/``in3s_att`` (fraction within ±3σ), ``t_start``, ``t_end``, ``wall_s``.
+    #: ``in3s_vel``/``in3s_att`` (fraction within ±3σ), ``vdm_residual`` (m/s², the VDM's
+    #: specific-force error at the truth over the window), ``t_start``, ``t_end``, ``wall_s``.
     row: pd.Series
     #: INS alone's row, or None (``reference=False``).
     reference: pd.Series | None
@@ -194,6 +195,7 @@ def fly(
     wind: str = "scenario",
     duration_s: float | None = None,
     study_seed: int = 0,
+    truth: str = DEFAULT_WORLD["truth"],
     out: str | Path | None = None,
 ) -> Flight:
     """Fly ``scenario`` in JSBSim (or take it from the truth cache) and return its truth.
@@ -206,6 +208,9 @@ def fly(
         ``"severe"`` (its wind with Dryden turbulence of that intensity) or ``"turbulence"``
     duration_s : override the sortie length, s (0 < d ≤ 3600)
     study_seed : root of the random streams (a study's ``study_seed``)
+    truth : the aircraft model JSBSim flies, ``"nonlinear"`` (the default world,
+        :data:`man_sim.study.spec.DEFAULT_WORLD`: + the induced drag the VDM lacks) or
+        ``"linear"`` (the VDM's own)
     out : folder to write ``truth.parquet`` into (created), or None to write nothing
 
     Returns
@@ -221,6 +226,7 @@ def fly(
         wind=wind,
         duration_s=duration_s,
         study_seed=study_seed,
+        truth=truth,
         architecture="ins",
     )
     sc, truth, fseed = truth_for(req.key("ins"), req.settings())
@@ -245,6 +251,8 @@ def synthesize_sensors(
     duration_s: float | None = None,
     study_seed: int = 0,
     sensors: dict | None = None,
+    aiding: str = DEFAULT_WORLD["aiding"],
+    truth: str = DEFAULT_WORLD["truth"],
     out: str | Path | None = None,
 ) -> SensorStreams:
     """Synthesize every sensor of the run over :func:`fly`'s truth (the very draws
@@ -258,7 +266,9 @@ def synthesize_sensors(
         may add its own)
     rate_hz : IMU rate, Hz; must divide the scenario's log rate
     sensors : SensorConfig overrides, as a study's ``sensors:`` block
-        (e.g. ``{"pitot": {"sigma": 0.5}}``; see :mod:`man_sim.sensors.config`)
+        (e.g. ``{"pitot": {"sigma": 0.5}}``; see :mod:`man_sim.sensors.config`), merged over
+        the ``aiding`` preset
+    aiding, truth : the world, as :func:`navigate`
     out : folder to write ``sensors.npz`` and ``sensors.json`` into, or None
 
     Returns
@@ -276,6 +286,8 @@ def synthesize_sensors(
         duration_s=duration_s,
         study_seed=study_seed,
         sensors=sensors,
+        aiding=aiding,
+        truth=truth,
         architecture="ins",
     )
     log = sensors_for(resolve(req.key("ins"), req.settings()))
@@ -335,8 +347,8 @@ def navigate(
     filter_told: str = "matched",
     vdm_mode: str = "random_sign",
     sensors: dict | None = None,
-    aiding: str = "ideal",
-    truth: str = "linear",
+    aiding: str = DEFAULT_WORLD["aiding"],
+    truth: str = DEFAULT_WORLD["truth"],
     out: str | Path | None = None,
 ) -> Navigation:
     """One navigation run end to end: the truth, the sensors, the filter ``arch`` and (with
@@ -358,7 +370,8 @@ def navigate(
     aiding : the aiding-sensor world, a preset of :mod:`man_sim.sensors.aiding` (``"ideal"``,
         ``"calibrated"``, ``"uncalibrated"``); ``sensors`` is merged over it
     truth : the aircraft model JSBSim flies, ``"linear"`` (the VDM's own) or ``"nonlinear"``
-        (:mod:`man_sim.flight.truth_model`)
+        (:mod:`man_sim.flight.truth_model`); both default to
+        :data:`man_sim.study.spec.DEFAULT_WORLD` (``calibrated``, ``nonlinear``), as a study
     out : folder to write ``nav.parquet``, ``metrics.csv``, ``errors.png``, ``nees.png`` and
         ``manifest.json`` into, or None
 

@@ -22,7 +22,9 @@ import yaml
 from man_sim.core.errors import ConfigError
 
 PRESETS_FILE = Path(__file__).with_name("aiding.yaml")
-#: The preset of a run that names none: today's world (issue 20 moves the default later).
+#: The preset with no calibration residual (the thesis' world): a run key's default, which its
+#: run id leaves unnamed. A study that names no preset runs ``calibrated``
+#: (:data:`man_sim.study.spec.DEFAULT_WORLD`).
 DEFAULT = "ideal"
 
 

@@ -88,6 +88,14 @@ Rate = Annotated[float, Field(gt=0)]
 Duration = Annotated[float, Field(gt=0, le=3600)]
 
 
+#: The world a study or a single run is in when it names none (issue 20, point 8): aiding
+#: sensors after a good calibration (:mod:`man_sim.sensors.aiding`) and a truth richer than the
+#: VDM (:mod:`man_sim.flight.truth_model`). The studies that reproduce the thesis pin
+#: ``aiding: [ideal]`` and ``truth: [linear]`` (the thesis' assumptions); so does the low-level
+#: :class:`~man_sim.study.keys.RunKey`, whose run id names a world only when it is not that one.
+DEFAULT_WORLD: dict[str, str] = {"aiding": "calibrated", "truth": "nonlinear"}
+
+
 class Grid(Strict):
     """The sweep axes (every value a list; the grid is their Cartesian product). With
     ``scenario``, ``seed`` and ``sample`` they are the fields of
@@ -106,9 +114,11 @@ class Grid(Strict):
     #: aircraft flown (and modelled by the VDM); ``null`` = each scenario's own
     aircraft: list[str | None] = Field(default_factory=lambda: [None], min_length=1)
     #: aiding-sensor worlds (calibration residuals of magnetometer, pitot, vanes)
-    aiding: list[AidingName] = Field(default_factory=lambda: [aiding.DEFAULT], min_length=1)
+    aiding: list[AidingName] = Field(
+        default_factory=lambda: [DEFAULT_WORLD["aiding"]], min_length=1
+    )
     #: the aircraft model JSBSim flies: ``linear`` (the VDM's own) or ``nonlinear``
-    truth: list[TruthName] = Field(default_factory=lambda: ["linear"], min_length=1)
+    truth: list[TruthName] = Field(default_factory=lambda: [DEFAULT_WORLD["truth"]], min_length=1)
 
 
 class Vdm(Strict):
@@ -381,8 +391,8 @@ class RunRequest(Strict):
     vdm_error: VdmError = 0.0
     wind: WindName = "scenario"
     rate_hz: Rate = 100.0
-    aiding: AidingName = aiding.DEFAULT
-    truth: TruthName = "linear"
+    aiding: AidingName = DEFAULT_WORLD["aiding"]
+    truth: TruthName = DEFAULT_WORLD["truth"]
     study_seed: Annotated[int, Field(ge=0)] = 0
     duration_s: Duration | None = None
     tuning: Literal[TUNINGS] = "man-sim"  # type: ignore[valid-type]

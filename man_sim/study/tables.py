@@ -51,6 +51,7 @@ METRIC_INFO: dict[str, tuple[str, str]] = {
     "nees": ("NEES per state", "-"),
     "in3s_vel": ("Velocity samples within ±3σ (worst axis)", "fraction"),
     "in3s_att": ("Attitude samples within ±3σ (worst axis)", "fraction"),
+    "vdm_residual": ("VDM specific-force residual at the truth (RMS)", "m/s²"),
 }
 NOTE_N = (
     "(n/N): only n of the N runs of that cell ended ok (the rest diverged, crashed or "

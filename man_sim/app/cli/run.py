@@ -18,7 +18,7 @@ from man_sim.flight.truth_model import TRUTHS
 from man_sim.nav import registry
 from man_sim.sensors import aiding
 from man_sim.study.keys import TOLD, TUNINGS, VDM_MODES, WINDS
-from man_sim.study.spec import request
+from man_sim.study.spec import DEFAULT_WORLD, request
 
 #: The command line's option names, by RunRequest field (for the one-line errors).
 CLI_NAMES: dict[str, str] = {
@@ -61,16 +61,16 @@ def add_arguments(p) -> None:
     p.add_argument("--rate", type=float, default=100.0, help="IMU/filter rate, Hz (default 100)")
     p.add_argument(
         "--aiding",
-        default=aiding.DEFAULT,
+        default=DEFAULT_WORLD["aiding"],
         help="aiding-sensor world: a preset of man_sim/sensors/aiding.yaml "
-        f"({', '.join(aiding.names())}; default {aiding.DEFAULT})",
+        f"({', '.join(aiding.names())}; default {DEFAULT_WORLD['aiding']})",
     )
     p.add_argument(
         "--truth",
-        default="linear",
+        default=DEFAULT_WORLD["truth"],
         choices=TRUTHS,
         help="the aircraft model JSBSim flies: linear (the VDM's own) or nonlinear "
-        "(+ induced drag; man_sim.flight.truth_model)",
+        f"(+ induced drag; man_sim.flight.truth_model; default {DEFAULT_WORLD['truth']})",
     )
     p.add_argument(
         "--tuning",
