@@ -13,8 +13,9 @@ import pytest
 from man_sim.core.airframe import default_xml, load_airframe
 from man_sim.flight.excite import excite, trimmed
 from man_sim.flight.truth_model import induced_drag_factor, truth_xml
+from man_sim.nav import layout as L
 from man_sim.nav import registry
-from man_sim.nav.tuning import TAU_MODEL_FORCE, derive
+from man_sim.nav.tuning import TAU_MODEL_FORCE, carried, derive
 from man_sim.sensors import SensorConfig, resolve_grade
 from man_sim.study import fidelity
 from man_sim.study import pipeline as pl
@@ -116,3 +117,55 @@ def test_the_block_is_learned_in_the_gps_phase_and_saves_full_at_0_percent():
     err = np.hypot(*(res.x[k - 1, 3:5] - truth.data[["vn", "ve"]].to_numpy()[-1]))
     err_b = np.hypot(*(rb.x[k - 1, 3:5] - truth.data[["vn", "ve"]].to_numpy()[-1]))
     assert err < err_b / 3.0, (err, err_b)
+
+
+def test_a_filter_carries_the_blocks_of_the_residuals_it_is_told_of():
+    """:func:`man_sim.nav.tuning.carried`: the ideal world and the linear truth add nothing (the
+    thesis' world bit for bit); the calibrated world adds the pitot and vane bias blocks to the
+    filters that fuse those sensors, the nonlinear truth the model-error block to the VDM
+    filters; the R of an estimated residual leaves the whitened noise."""
+    st = Settings()
+    grade = resolve_grade("industrial")
+    for arch, world, want in (
+        ("full", {}, ()),
+        ("full", {"aiding": "calibrated"}, ("airspeed_bias", "vane_bias")),
+        (
+            "full",
+            {"aiding": "calibrated", "truth": "nonlinear"},
+            ("model_force", "airspeed_bias", "vane_bias"),
+        ),
+        ("airdata_ekf", {"aiding": "calibrated", "truth": "nonlinear"}, ("airspeed_bias",)),
+        ("baseline", {"aiding": "calibrated", "truth": "nonlinear"}, ("model_force",)),
+    ):
+        spec = resolve(RunKey("racetrack_outage", 0, arch, "industrial", **world), st)
+        a = carried(spec.key.architecture, spec.sensors_told, spec.expectation)
+        assert a.blocks[len(spec.key.architecture.blocks) :] == want, (arch, world)
+        if "airspeed_bias" in want:
+            bare = derive(
+                spec.key.architecture, grade, spec.sensors_told, spec.expectation, 0.01, 0.7, 400
+            )
+            tun = derive(a, grade, spec.sensors_told, spec.expectation, 0.01, 0.7, 400)
+            assert tun.tune[L.T_R_TAS] < bare.tune[L.T_R_TAS] / 10
+            pit = spec.sensors_told.pitot
+            assert tun.p0[a.layout().block("airspeed_bias")][0] == pytest.approx(
+                math.hypot(pit.bias, pit.bias_sigma)
+            )
+
+
+@pytest.mark.slow
+def test_the_air_data_bias_states_are_learned_in_the_gps_phase():
+    """racetrack_outage (60 s of GPS, one turn), tactical, moderate wind, the calibrated world:
+    the vane biases' σ shrink by more than 30 % while GPS is fused (measured 0.50° → 0.30°). The
+    pitot bias does not (0.30 → 0.29 m/s): at the one airspeed a sortie holds, b and the scale
+    factor's s·V are one error, and the pair is what the GPS phase learns."""
+    key = RunKey("racetrack_outage", 0, "full", "tactical", 0.0, "moderate", aiding="calibrated")
+    spec, truth, inp, start = strapdown_setup(key, Settings())
+    prob = pl.strapdown_problem(spec, inp, start)
+    res = prob.run()
+    assert res.status == "ok"
+    lay = prob.arch.layout()
+    k60 = int(np.searchsorted(res.t, 60.0))
+    sd = {b: np.sqrt(res.P_diag[[0, k60], lay.index(b)]) for b in ("b_tas", "b_alpha", "b_beta")}
+    for label in ("b_alpha", "b_beta"):
+        assert sd[label][1] < 0.7 * sd[label][0], (label, sd[label])
+    assert 0.9 * sd["b_tas"][0] < sd["b_tas"][1] <= sd["b_tas"][0], sd["b_tas"]

@@ -4,7 +4,8 @@ uses them.
 
 * the toy row ``laser``: a laser altimeter, z = h + noise (one row, σ = 0.1 m);
 * the toy block ``pitot_bias``: a constant pitot bias b_V (m/s) that enters the air row,
-  V~ = (1 + s) V + b_V.
+  V~ = (1 + s) V + b_V (a toy: the real filters have ``airspeed_bias``, which a study adds
+  when it is told of the residual).
 
 Each edit below is one step of the recipes, keyed by the step's id in the page ("R1" …, "B1"
 …); the page's steps and these edits must be the same set, so the page cannot gain or lose a
@@ -106,13 +107,13 @@ EDITS: dict[str, tuple[str, str, str]] = {
     # --- Add a state block
     "B1": (
         "nav/layout.py",
-        '"gyro_bias", "accel_bias", "gyro_scale", "wind", "baro_bias", "airspeed_scale", "rates",\n    "accel_scale", "mag_bias", "model_force",\n)',
-        '"gyro_bias", "accel_bias", "gyro_scale", "wind", "baro_bias", "airspeed_scale", "rates",\n    "accel_scale", "mag_bias", "model_force", "pitot_bias",\n)',
+        '"gyro_bias", "accel_bias", "gyro_scale", "wind", "baro_bias", "airspeed_scale", "rates",\n    "accel_scale", "mag_bias", "model_force", "airspeed_bias", "vane_bias",\n)',
+        '"gyro_bias", "accel_bias", "gyro_scale", "wind", "baro_bias", "airspeed_scale", "rates",\n    "accel_scale", "mag_bias", "model_force", "airspeed_bias", "vane_bias",\n    "pitot_bias",\n)',
     ),
     "B2": (
         "nav/layout.py",
-        " B_ACCEL_SCALE, B_MAG_BIAS, B_MODEL_FORCE) = range(N_SLOTS)",
-        " B_ACCEL_SCALE, B_MAG_BIAS, B_MODEL_FORCE, B_PITOT_BIAS) = range(N_SLOTS)",
+        " B_ACCEL_SCALE, B_MAG_BIAS, B_MODEL_FORCE, B_AIRSPEED_BIAS, B_VANE_BIAS) = range(N_SLOTS)",
+        " B_ACCEL_SCALE, B_MAG_BIAS, B_MODEL_FORCE, B_AIRSPEED_BIAS, B_VANE_BIAS, B_PITOT_BIAS) = range(N_SLOTS)",
     ),
     "B3": (
         "nav/registry.py",
@@ -123,8 +124,9 @@ EDITS: dict[str, tuple[str, str, str]] = {
     ),
     "B4": (
         "nav/strapdown.py",
-        "    return sf * V, al, be\n",
-        "    ib = lay[L.B_PITOT_BIAS]\n    return sf * V + (Sf[s, ib] if ib >= 0 else 0.0), al, be\n",
+        "    return h_pitot(V, Sf, s, lay), al, be\n",
+        "    ib = lay[L.B_PITOT_BIAS]\n"
+        "    return h_pitot(V, Sf, s, lay) + (Sf[s, ib] if ib >= 0 else 0.0), al, be\n",
     ),
     "B5": (
         "nav/tuning.py",

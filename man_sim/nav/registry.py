@@ -98,6 +98,12 @@ BLOCKS: dict[str, Block] = {
               "(first-order Gauss-Markov of the told structural σ and τ; carried by every "
               "VDM filter told that its linear model is not the aircraft's, "
               ":meth:`Architecture.with_model_error`)", L.B_MODEL_FORCE),
+        Block("airspeed_bias", ("b_tas",), ("m/s",),
+              "pitot bias b (V~ = (1 + s) V + b; random constant), carried by a filter told "
+              "of a pitot bias residual (:func:`man_sim.nav.tuning.carried`)", L.B_AIRSPEED_BIAS),
+        Block("vane_bias", ("b_alpha", "b_beta"), ("rad", "rad"),
+              "vane biases (α~ = α + b_α, β~ = β + b_β: bias and misalignment; random "
+              "constants), carried by a filter told of a vane bias residual", L.B_VANE_BIAS),
         # <recipe: a new block>
     )
 }
@@ -282,14 +288,22 @@ class Architecture:
         """The filter runs the VDM: a thesis filter, or a strapdown one with the force rows."""
         return self.formulation == "thesis" or self.uses("force")
 
+    def with_blocks(self, *names: str) -> Architecture:
+        """This filter with the estimated blocks ``names`` added (those it lacks), the same name
+        and rows: what it runs as when it is told of the errors they model
+        (:func:`man_sim.nav.tuning.carried`). Returned as it is when it lacks none."""
+        new = tuple(b for b in names if b not in self.blocks)
+        for b in new:
+            if b not in BLOCKS:
+                raise ValueError(f"{self.name}: unknown block {b!r}")
+        return replace(self, blocks=self.blocks + new) if new else self
+
     def with_model_error(self) -> Architecture:
-        """This filter with the VDM model-error block ``model_force`` (:data:`BLOCKS`), the
-        same name and rows: what a VDM filter runs as when it is told that its model has a
-        structural residual (:class:`man_sim.nav.tuning.Expectation`). A filter without the
-        force rows, or one that has the block, is returned as it is."""
-        if not self.uses("force") or "model_force" in self.blocks:
-            return self
-        return replace(self, blocks=self.blocks + ("model_force",))
+        """This filter with the VDM model-error block ``model_force`` (:data:`BLOCKS`): what a
+        VDM filter runs as when it is told that its model has a structural residual
+        (:class:`man_sim.nav.tuning.Expectation`). A filter without the force rows is returned
+        as it is."""
+        return self.with_blocks("model_force") if self.uses("force") else self
 
 
 _NAV, _BIAS = ("nav",), ("gyro_bias", "accel_bias")

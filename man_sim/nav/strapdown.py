@@ -633,10 +633,13 @@ def rows_this_step(k, inp, cfg, w):
 # fmt: off
 @inlined
 def h_air(V, al, be, Sf, s, lay):
-    """Pitot and vanes (thesis eq. 2.38-2.40 in their measured coordinates): (1 + s) V, α, β."""
-    isf = lay[L.B_AIRSPEED_SCALE]
-    sf = 1.0 + Sf[s, isf] if isf >= 0 else 1.0
-    return sf * V, al, be
+    """Pitot and vanes (thesis eq. 2.38-2.40 in their measured coordinates): (1 + s) V + b,
+    α + b_α, β + b_β (each term where the filter carries its block)."""
+    iv = lay[L.B_VANE_BIAS]
+    if iv >= 0:
+        al += Sf[s, iv]
+        be += Sf[s, iv + 1]
+    return h_pitot(V, Sf, s, lay), al, be
 
 
 @inlined
@@ -661,9 +664,11 @@ def h_mag(c, magref, Sf, s, lay):
 
 @inlined
 def h_pitot(V, Sf, s, lay):
-    """Pitot alone (the air-data EKF): (1 + s) V."""
-    isf = lay[L.B_AIRSPEED_SCALE]
-    return (1.0 + Sf[s, isf]) * V if isf >= 0 else V
+    """The pitot: (1 + s) V + b (the scale factor s and the bias b where the filter carries
+    their blocks)."""
+    isf, ib = lay[L.B_AIRSPEED_SCALE], lay[L.B_AIRSPEED_BIAS]
+    v = (1.0 + Sf[s, isf]) * V if isf >= 0 else V
+    return v + Sf[s, ib] if ib >= 0 else v
 
 
 # <recipe: the h_<kind> function of a new row kind>

@@ -151,15 +151,42 @@ BETA0_SIGMA = math.radians(10.0)
 VAR_FLOOR = 1e-20
 
 
-def _vane_r(spec, k: float) -> float:
-    """A vane's R (rad²): its noise, plus its known offset, the told σ of its bias draw and its
-    gain residual over :data:`VANE_ANGLE_SCALE`, constants whitened by the count ``k``."""
-    resid = (
-        math.radians(spec.bias_deg + spec.misalignment_deg) ** 2
-        + math.radians(spec.bias_sigma_deg) ** 2
-        + (spec.upwash**2 + spec.upwash_sigma**2) * VANE_ANGLE_SCALE**2
+def _vane_offset(spec) -> float:
+    """A vane's offset residual (rad, RMS): its known bias and misalignment and the told σ of
+    its bias draw (the ``vane_bias`` block's prior σ)."""
+    return math.hypot(
+        math.radians(spec.bias_deg + spec.misalignment_deg), math.radians(spec.bias_sigma_deg)
     )
+
+
+def _vane_r(spec, k: float, estimated: bool = False) -> float:
+    """A vane's R (rad²): its noise, plus its offset residual (:func:`_vane_offset`, unless the
+    filter carries ``vane_bias``) and its gain residual over :data:`VANE_ANGLE_SCALE`,
+    constants whitened by the count ``k``."""
+    resid = (0.0 if estimated else _vane_offset(spec) ** 2) + (
+        spec.upwash**2 + spec.upwash_sigma**2
+    ) * VANE_ANGLE_SCALE**2
     return math.radians(spec.sigma_deg) ** 2 + resid * k + VAR_FLOOR
+
+
+def carried(arch, sensors, expect: Expectation):
+    """The filter a strapdown architecture runs as: ``arch`` with the blocks of the errors it is
+    told of (:meth:`man_sim.nav.registry.Architecture.with_blocks`) — the VDM's model-error block
+    ``model_force`` when its linear model has a structural residual (``expect.vdm_structural``)
+    and it fuses the force rows, ``airspeed_bias`` when the pitot has a bias residual
+    (``sensors.pitot``: its bias or the σ of its draw) and it fuses the pitot, ``vane_bias``
+    when the vanes have an offset residual and it fuses them. Told of none (the ``ideal``
+    world, the ``linear`` truth), it is ``arch`` itself."""
+    add = []
+    if arch.uses("force") and any(s > 0.0 for s in expect.vdm_structural):
+        add.append("model_force")
+    pit = sensors.pitot
+    if (arch.uses("air") or arch.uses("pitot")) and math.hypot(pit.bias, pit.bias_sigma) > 0:
+        add.append("airspeed_bias")
+    van = sensors.vanes
+    if arch.uses("air") and max(_vane_offset(van.alpha), _vane_offset(van.beta)) > 0:
+        add.append("vane_bias")
+    return arch.with_blocks(*add)
 
 
 @dataclass(frozen=True)
@@ -274,6 +301,12 @@ def derive(arch, grade, sensors, expect: Expectation, dt: float, lat0: float, h0
         b2 = np.square(np.asarray(mag.bias, float)) + mag.bias_sigma**2 + MAG_BIAS_SIGMA0**2
         p0[s] = np.sqrt(b2) / (float(np.linalg.norm(mag.field_ned)) or 1.0)
         q[s] = p0[s] ** 2 / MAG_BIAS_DRIFT_T * dt
+    if arch.has("airspeed_bias"):
+        s = lay.block("airspeed_bias")
+        p0[s] = math.hypot(sensors.pitot.bias, sensors.pitot.bias_sigma)
+    if arch.has("vane_bias"):
+        s = lay.block("vane_bias")
+        p0[s] = [_vane_offset(sensors.vanes.alpha), _vane_offset(sensors.vanes.beta)]
     if arch.has("model_force"):
         s = lay.block("model_force")
         sig = np.asarray(expect.vdm_structural, float)
@@ -294,7 +327,8 @@ def derive(arch, grade, sensors, expect: Expectation, dt: float, lat0: float, h0
     # the per-run draw), whitened by their correlation count at the sensor's own sample
     # interval: a constant one (a bias, a scale factor, a gain) over the horizon T, the
     # magnetometer's soft iron and throttle interference over TAU_MAG_RESIDUAL (module
-    # docstring). The estimated ones (airspeed_scale, mag_bias, baro_bias) leave R.
+    # docstring). The estimated ones (airspeed_scale, airspeed_bias, vane_bias, mag_bias,
+    # baro_bias) leave R.
     pit, van = sensors.pitot, sensors.vanes
     k_pit = 2.0 * T * pit.rate
     V = expect.airspeed_mps
@@ -303,10 +337,11 @@ def derive(arch, grade, sensors, expect: Expectation, dt: float, lat0: float, h0
         if arch.has("airspeed_scale")
         else (pit.scale_factor * V) ** 2 + (pit.scale_sigma * V) ** 2
     )
-    t[L.T_R_TAS] = pit.sigma**2 + (pit.bias**2 + pit.bias_sigma**2 + sf_tas) * k_pit + VAR_FLOOR
+    bias_tas = 0.0 if arch.has("airspeed_bias") else pit.bias**2 + pit.bias_sigma**2
+    t[L.T_R_TAS] = pit.sigma**2 + (bias_tas + sf_tas) * k_pit + VAR_FLOOR
     k_van = 2.0 * T * van.rate
-    t[L.T_R_ALPHA] = _vane_r(van.alpha, k_van)
-    t[L.T_R_BETA] = _vane_r(van.beta, k_van)
+    t[L.T_R_ALPHA] = _vane_r(van.alpha, k_van, arch.has("vane_bias"))
+    t[L.T_R_BETA] = _vane_r(van.beta, k_van, arch.has("vane_bias"))
     baro = sensors.baro
     t[L.T_R_BARO] = (
         baro.sigma**2

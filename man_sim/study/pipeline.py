@@ -44,7 +44,7 @@ from man_sim.nav.ins import run_ins
 from man_sim.nav.man import ManInputs, StrapdownInputs, run_man, run_strapdown
 from man_sim.nav.registry import Architecture
 from man_sim.nav.start import Start, start_state
-from man_sim.nav.tuning import Tuning, derive, thesis_tuning
+from man_sim.nav.tuning import Tuning, carried, derive, thesis_tuning
 from man_sim.sensors import synthesize
 from man_sim.study import fidelity, metrics
 from man_sim.study.inputs import NavInputs, nav_inputs
@@ -374,12 +374,10 @@ def strapdown_problem(spec: RunSpec, inp: NavInputs, st: Start) -> StrapdownProb
     """The strapdown run of ``spec`` from t = 0: raw increments (the filter calibrates the IMU
     itself while GPS is up; consider blocks freeze at the outage), all sensor rows, the truth
     at t = 0 as x0 and the derived tuning (:func:`man_sim.nav.tuning.derive`) of the nominal
-    grade and the told sensors. A filter told that its VDM has a structural residual carries
-    the model-error block (:meth:`man_sim.nav.registry.Architecture.with_model_error`)."""
-    arch = spec.key.architecture
-    if any(s > 0.0 for s in spec.expectation.vdm_structural):
-        arch = arch.with_model_error()
+    grade and the told sensors. A filter carries the blocks of the errors it is told of (the
+    VDM's structural residual, the pitot and vane biases: :func:`man_sim.nav.tuning.carried`)."""
     scfg = spec.sensors_told
+    arch = carried(spec.key.architecture, scfg, spec.expectation)
     t = inp.t
     mn = float(np.linalg.norm(scfg.mag.field_ned)) or 1.0
     # a sortie without a GPS outage is GPS-denied from t = 0 for every filter (the scenario
