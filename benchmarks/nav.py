@@ -2,7 +2,12 @@
 ``UnscentedKalmanFilter`` of the thesis baseline (:func:`man_sim.nav.man.filterpy_reference`,
 Python fx/hx per sigma point), measured in the same process, interleaved, best of N.
 
-    python benchmarks/nav.py [--repeat N] [--grade GRADE] [--wind WIND]
+    python benchmarks/nav.py [--repeat N] [--grade GRADE] [--wind WIND] [--aiding A] [--truth T]
+
+``--aiding``/``--truth`` (default ``ideal``/``linear``, the world the earlier figures were
+measured in) set the world: in the default world of the studies (``calibrated``, ``nonlinear``)
+the filters carry the model-error and air-data bias blocks (:func:`man_sim.nav.tuning.carried`),
+and the ``n`` column counts them.
 
 The workload is the real one: ``racetrack_outage`` (60 s of GPS, 300 s outage) with the sensor
 layer's IMU, air data, altimeter, magnetometer and GPS at their own rates, through the same
@@ -31,10 +36,10 @@ from man_sim.study.runspec import resolve
 TARGET_RATIO, TARGET_FULL_OVER_BASELINE = 30.0, 2.5
 
 
-def _problems(grade: str, wind: str):
+def _problems(grade: str, wind: str, world: dict):
     """(thesis runner, {strapdown name: problem}, filterpy inputs) over one flown sortie."""
     st = Settings()
-    key = RunKey("racetrack_outage", 0, "full", grade, 0.0, wind)
+    key = RunKey("racetrack_outage", 0, "full", grade, 0.0, wind, **world)
     spec = resolve(key, st)
     _, truth, _ = pl.truth_for(key, st)
     log = pl.sensors_for(spec)
@@ -42,7 +47,7 @@ def _problems(grade: str, wind: str):
     start = pl.start_for(spec, inp, log)
     probs = {}
     for name in registry.names("strapdown"):
-        sp = resolve(RunKey("racetrack_outage", 0, name, grade, 0.0, wind), st)
+        sp = resolve(RunKey("racetrack_outage", 0, name, grade, 0.0, wind, **world), st)
         probs[name] = pl.strapdown_problem(sp, inp, start)
     k0 = start.k0
     t = inp.t[k0:]
@@ -84,9 +89,14 @@ def _filterpy_us(af, x0, P0, q, r, mi, steps: int) -> float:
 
 
 def main(
-    repeat: int = 5, grade: str = "industrial", wind: str = "moderate", fp_steps: int = 200
+    repeat: int = 5,
+    grade: str = "industrial",
+    wind: str = "moderate",
+    fp_steps: int = 200,
+    aiding: str = "ideal",
+    truth: str = "linear",
 ) -> dict:
-    thesis, probs, fp_args = _problems(grade, wind)
+    thesis, probs, fp_args = _problems(grade, wind, {"aiding": aiding, "truth": truth})
     names = list(registry.names("thesis")) + list(probs)
     steps = {n: len(fp_args[-1].t) - 1 for n in registry.names("thesis")}
     steps |= {n: len(p.inputs.t) - 1 for n, p in probs.items()}
@@ -104,19 +114,22 @@ def main(
             assert res.status == "ok", (n, res.message)
         fp = min(fp, _filterpy_us(*fp_args, steps=fp_steps))
     us = {n: best[n] / steps[n] * 1e6 for n in names}
-    print(f"racetrack_outage, {grade} IMU, {wind} wind; best of {repeat}, same process")
+    print(
+        f"racetrack_outage, {grade} IMU, {wind} wind, {aiding} aiding, {truth} truth; best of "
+        f"{repeat}, same process"
+    )
     print(f"filterpy UnscentedKalmanFilter (thesis baseline, Python fx/hx): {fp:8.1f} us/step")
     print(
         f"{'architecture':26s} {'n':>3s} {'steps':>6s} {'us/step':>8s} {'x filterpy':>11s} "
         f"{'run (s)':>8s}"
     )
     for n in names:
-        a = registry.get(n)
+        a = probs[n].arch if n in probs else registry.get(n)
         print(f"  {n:24s} {a.n:3d} {steps[n]:6d} {us[n]:8.1f} {fp / us[n]:10.1f}x {best[n]:8.2f}")
     r_thesis = us["full"] / us["thesis_baseline"]
     r_base = us["full"] / us["baseline"]
     print(
-        f"full / baseline: {r_base:.2f}x (strapdown baseline, {registry.get('baseline').n} "
+        f"full / baseline: {r_base:.2f}x (strapdown baseline, {probs['baseline'].arch.n} "
         f"states with its consider blocks), {r_thesis:.2f}x (thesis baseline); target <= "
         f"{TARGET_FULL_OVER_BASELINE:g}x. Thesis kernel target >= {TARGET_RATIO:g}x filterpy."
     )
@@ -133,5 +146,7 @@ if __name__ == "__main__":
     ap.add_argument("--repeat", type=int, default=5)
     ap.add_argument("--grade", default="industrial")
     ap.add_argument("--wind", default="moderate")
+    ap.add_argument("--aiding", default="ideal")
+    ap.add_argument("--truth", default="linear")
     a = ap.parse_args()
-    main(a.repeat, a.grade, a.wind)
+    main(a.repeat, a.grade, a.wind, aiding=a.aiding, truth=a.truth)

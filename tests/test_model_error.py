@@ -121,51 +121,68 @@ def test_the_block_is_learned_in_the_gps_phase_and_saves_full_at_0_percent():
 
 def test_a_filter_carries_the_blocks_of_the_residuals_it_is_told_of():
     """:func:`man_sim.nav.tuning.carried`: the ideal world and the linear truth add nothing (the
-    thesis' world bit for bit); the calibrated world adds the pitot and vane bias blocks to the
-    filters that fuse those sensors, the nonlinear truth the model-error block to the VDM
-    filters; the R of an estimated residual leaves the whitened noise."""
+    thesis' world bit for bit); the calibrated world adds the vane bias block to the filters
+    that fuse the vanes, the nonlinear truth the model-error block to the VDM filters. An
+    estimated residual leaves the whitened R; a listed ``airspeed_bias`` (not carried by
+    default) takes the pitot bias out of R and holds its told σ as its prior."""
     st = Settings()
     grade = resolve_grade("industrial")
+    nl = {"aiding": "calibrated", "truth": "nonlinear"}
     for arch, world, want in (
         ("full", {}, ()),
-        ("full", {"aiding": "calibrated"}, ("airspeed_bias", "vane_bias")),
-        (
-            "full",
-            {"aiding": "calibrated", "truth": "nonlinear"},
-            ("model_force", "airspeed_bias", "vane_bias"),
-        ),
-        ("airdata_ekf", {"aiding": "calibrated", "truth": "nonlinear"}, ("airspeed_bias",)),
-        ("baseline", {"aiding": "calibrated", "truth": "nonlinear"}, ("model_force",)),
+        ("full", {"aiding": "calibrated"}, ("vane_bias",)),
+        ("full", nl, ("model_force", "vane_bias")),
+        ("airdata_ekf", nl, ()),
+        ("baseline", nl, ("model_force",)),
     ):
         spec = resolve(RunKey("racetrack_outage", 0, arch, "industrial", **world), st)
         a = carried(spec.key.architecture, spec.sensors_told, spec.expectation)
         assert a.blocks[len(spec.key.architecture.blocks) :] == want, (arch, world)
-        if "airspeed_bias" in want:
-            bare = derive(
-                spec.key.architecture, grade, spec.sensors_told, spec.expectation, 0.01, 0.7, 400
-            )
-            tun = derive(a, grade, spec.sensors_told, spec.expectation, 0.01, 0.7, 400)
-            assert tun.tune[L.T_R_TAS] < bare.tune[L.T_R_TAS] / 10
-            pit = spec.sensors_told.pitot
-            assert tun.p0[a.layout().block("airspeed_bias")][0] == pytest.approx(
-                math.hypot(pit.bias, pit.bias_sigma)
-            )
+    spec = resolve(RunKey("racetrack_outage", 0, "full", "industrial", **nl), st)
+    a = carried(spec.key.architecture, spec.sensors_told, spec.expectation)
+
+    def tune(arch):
+        return derive(arch, grade, spec.sensors_told, spec.expectation, 0.01, 0.7, 400)
+
+    bare = spec.key.architecture.with_blocks("model_force")
+    assert tune(a).tune[L.T_R_ALPHA] < tune(bare).tune[L.T_R_ALPHA] / 10
+    pb = a.with_blocks("airspeed_bias")
+    assert tune(pb).tune[L.T_R_TAS] < tune(a).tune[L.T_R_TAS] / 10
+    pit = spec.sensors_told.pitot
+    assert tune(pb).p0[pb.layout().block("airspeed_bias")][0] == pytest.approx(
+        math.hypot(pit.bias, pit.bias_sigma)
+    )
 
 
 @pytest.mark.slow
-def test_the_air_data_bias_states_are_learned_in_the_gps_phase():
+def test_the_vane_bias_states_are_learned_in_the_gps_phase_and_the_pitot_bias_is_not():
     """racetrack_outage (60 s of GPS, one turn), tactical, moderate wind, the calibrated world:
-    the vane biases' σ shrink by more than 30 % while GPS is fused (measured 0.50° → 0.30°). The
-    pitot bias does not (0.30 → 0.29 m/s): at the one airspeed a sortie holds, b and the scale
-    factor's s·V are one error, and the pair is what the GPS phase learns."""
+    the vane biases' σ shrink by more than 30 % while GPS is fused (measured 0.50° → 0.30°). A
+    listed pitot bias does not (0.30 → 0.29 m/s): at the one airspeed a sortie holds, b and the
+    scale factor's s·V are one error, which is why it is not carried by default."""
     key = RunKey("racetrack_outage", 0, "full", "tactical", 0.0, "moderate", aiding="calibrated")
     spec, truth, inp, start = strapdown_setup(key, Settings())
     prob = pl.strapdown_problem(spec, inp, start)
+    k60 = int(np.searchsorted(inp.t, 60.0))
     res = prob.run()
     assert res.status == "ok"
-    lay = prob.arch.layout()
-    k60 = int(np.searchsorted(res.t, 60.0))
-    sd = {b: np.sqrt(res.P_diag[[0, k60], lay.index(b)]) for b in ("b_tas", "b_alpha", "b_beta")}
     for label in ("b_alpha", "b_beta"):
-        assert sd[label][1] < 0.7 * sd[label][0], (label, sd[label])
-    assert 0.9 * sd["b_tas"][0] < sd["b_tas"][1] <= sd["b_tas"][0], sd["b_tas"]
+        s0, s60 = np.sqrt(res.P_diag[[0, k60], prob.arch.layout().index(label)])
+        assert s60 < 0.7 * s0, (label, s0, s60)
+    arch = prob.arch.with_blocks("airspeed_bias")
+    tun = derive(
+        arch,
+        spec.grade_nominal,
+        spec.sensors_told,
+        spec.expectation,
+        float(np.median(np.diff(inp.t))),
+        float(inp.truth9[0, 0]),
+        float(inp.truth9[0, 2]),
+    )
+    x0 = np.zeros(arch.n)
+    x0[: L.NAV] = inp.truth9[0]
+    pb = dataclasses.replace(prob, arch=arch, tuning=tun, x0=x0, P0=tun.p0**2)
+    rb = pb.run()
+    assert rb.status == "ok"
+    s0, s60 = np.sqrt(rb.P_diag[[0, k60], arch.layout().index("b_tas")])
+    assert 0.9 * s0 < s60 <= s0, (s0, s60)

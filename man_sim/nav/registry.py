@@ -99,8 +99,9 @@ BLOCKS: dict[str, Block] = {
               "VDM filter told that its linear model is not the aircraft's, "
               ":meth:`Architecture.with_model_error`)", L.B_MODEL_FORCE),
         Block("airspeed_bias", ("b_tas",), ("m/s",),
-              "pitot bias b (V~ = (1 + s) V + b; random constant), carried by a filter told "
-              "of a pitot bias residual (:func:`man_sim.nav.tuning.carried`)", L.B_AIRSPEED_BIAS),
+              "pitot bias b (V~ = (1 + s) V + b; random constant); not carried by default: at "
+              "one airspeed it is the scale factor's s·V (:func:`man_sim.nav.tuning.carried`)",
+              L.B_AIRSPEED_BIAS),
         Block("vane_bias", ("b_alpha", "b_beta"), ("rad", "rad"),
               "vane biases (α~ = α + b_α, β~ = β + b_β: bias and misalignment; random "
               "constants), carried by a filter told of a vane bias residual", L.B_VANE_BIAS),

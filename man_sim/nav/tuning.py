@@ -173,16 +173,18 @@ def carried(arch, sensors, expect: Expectation):
     """The filter a strapdown architecture runs as: ``arch`` with the blocks of the errors it is
     told of (:meth:`man_sim.nav.registry.Architecture.with_blocks`) — the VDM's model-error block
     ``model_force`` when its linear model has a structural residual (``expect.vdm_structural``)
-    and it fuses the force rows, ``airspeed_bias`` when the pitot has a bias residual
-    (``sensors.pitot``: its bias or the σ of its draw) and it fuses the pitot, ``vane_bias``
-    when the vanes have an offset residual and it fuses them. Told of none (the ``ideal``
-    world, the ``linear`` truth), it is ``arch`` itself."""
+    and it fuses the force rows, ``vane_bias`` when the vanes have an offset residual and it
+    fuses them. Told of none (the ``ideal`` world, the ``linear`` truth), it is ``arch`` itself.
+
+    Not carried: ``airspeed_bias``. At the one airspeed a sortie holds, the pitot bias b and the
+    scale factor's s·V are one error (the GPS phase leaves b's σ at 0.29 of its 0.30 m/s prior),
+    and carried it cost 3-12 % of horizontal drift (``airdata_ekf`` 190 → 195 m industrial, 86 →
+    96 m tactical; ``full`` 180 → 186 m, 108 → 112 m: racetrack_outage, calibrated, nonlinear,
+    moderate wind, 5 seeds); its residual stays whitened in R. An architecture may still list
+    it."""
     add = []
     if arch.uses("force") and any(s > 0.0 for s in expect.vdm_structural):
         add.append("model_force")
-    pit = sensors.pitot
-    if (arch.uses("air") or arch.uses("pitot")) and math.hypot(pit.bias, pit.bias_sigma) > 0:
-        add.append("airspeed_bias")
     van = sensors.vanes
     if arch.uses("air") and max(_vane_offset(van.alpha), _vane_offset(van.beta)) > 0:
         add.append("vane_bias")
