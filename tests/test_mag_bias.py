@@ -84,6 +84,8 @@ def test_the_learned_bias_leaves_a_better_heading(gps_phase):
         d = res.x[-1, L.YAW] - yaw_true
         return abs((d + np.pi) % (2 * np.pi) - np.pi)
 
-    # measured: mag 0.27° against mag_learn 0.11°, full 0.60° against full_learn 0.015°
-    assert yaw_err("mag_learn") < yaw_err("mag")
-    assert yaw_err("full_learn") < 0.5 * yaw_err("full")
+    # measured: mag 0.155° against mag_learn 0.114°; full 0.0158° against full_learn 0.0149°.
+    # (Until stop 25 full was at 0.60°: its calm-air wind walk let heading and wind trade in the
+    # GPS phase; told calm, the wind is now a constant and the air data hold the heading.)
+    assert yaw_err("mag_learn") < 0.8 * yaw_err("mag")
+    assert yaw_err("full_learn") < yaw_err("full")

@@ -362,7 +362,7 @@ def test_wheel_runs_from_an_empty_directory(tmp_path):
     r = subprocess.run(
         [sys.executable, "-m", "studies.sweep", "imu_grades.yaml", "--dry-run"], **run
     )
-    assert r.returncode == 0 and "study imu_grades: 240 runs" in r.stdout, r.stdout + r.stderr
+    assert r.returncode == 0 and "study imu_grades: 280 runs" in r.stdout, r.stdout + r.stderr
     r = subprocess.run([sys.executable, "-m", "studies.sweep", "nope.yaml"], **run)
     assert r.returncode == 2 and str(site / "studies") in r.stderr, r.stderr
     written = {
