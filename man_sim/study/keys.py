@@ -52,7 +52,9 @@ class RunKey:
     (None: the scenario's own); ``sample`` the row of a sampled design (None: a grid run);
     ``aiding`` the aiding-sensor world, a preset of :mod:`man_sim.sensors.aiding`; ``truth``
     the aircraft model JSBSim flies (:mod:`man_sim.flight.truth_model`: ``linear``, the VDM's
-    own, or ``nonlinear``)."""
+    own, or ``nonlinear``). A key's own defaults are the thesis' world (``ideal``, ``linear``),
+    the one its run id leaves unnamed; a study or a single run that names no world runs
+    :data:`man_sim.study.spec.DEFAULT_WORLD` (``calibrated``, ``nonlinear``)."""
 
     scenario: str = _axis("Scenario")
     seed: int = _axis("Seed")
