@@ -59,9 +59,9 @@ def test_a_filter_is_told_the_structural_residual_and_carries_the_block_only_the
     assert sig[0] > 0.1 and sig[2] > 0.01  # the Aerosonde's induced drag, m/s²
     air = resolve(RunKey("racetrack_outage", 0, "airdata_ekf", "industrial", truth="nonlinear"), st)
     assert air.expectation.vdm_structural == (0.0, 0.0, 0.0)
-    a = registry.get("full").with_model_error()
+    a = registry.get("full").with_blocks("model_force")
     assert a.name == "full" and a.has("model_force") and a.n == registry.get("full").n + 3
-    assert registry.get("airdata_ekf").with_model_error() is registry.get("airdata_ekf")
+    assert registry.get("full").with_blocks() is registry.get("full")
     tun = derive(a, resolve_grade("industrial"), SensorConfig(), nl.expectation, 0.01, 0.7, 400)
     s = a.layout().block("model_force")
     np.testing.assert_allclose(tun.p0[s], np.maximum(sig, 1e-10))

@@ -133,7 +133,7 @@ def run_strapdown(
     inputs : :class:`StrapdownInputs`
     arch : a ``strapdown`` name of :data:`man_sim.nav.registry.ARCHITECTURES`, or such an
         :class:`~man_sim.nav.registry.Architecture` (e.g. one
-        :meth:`~man_sim.nav.registry.Architecture.with_model_error` returned)
+        :func:`man_sim.nav.tuning.carried` returned)
     airframe : the VDM's :class:`~man_sim.core.airframe.Airframe` (perturbed for coefficient error)
     x0 : (n,) initial state in the architecture's layout; P0 : (n,) variances or (n, n)
     tun : :class:`~man_sim.nav.tuning.Tuning` from :func:`man_sim.nav.tuning.derive`

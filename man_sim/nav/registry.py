@@ -97,7 +97,7 @@ BLOCKS: dict[str, Block] = {
               "the VDM's structural specific-force residual, body axes: f~ = F_VDM/m + δf + b_a "
               "(first-order Gauss-Markov of the told structural σ and τ; carried by every "
               "VDM filter told that its linear model is not the aircraft's, "
-              ":meth:`Architecture.with_model_error`)", L.B_MODEL_FORCE),
+              ":func:`man_sim.nav.tuning.carried`)", L.B_MODEL_FORCE),
         Block("airspeed_bias", ("b_tas",), ("m/s",),
               "pitot bias b (V~ = (1 + s) V + b; random constant); not carried by default: at "
               "one airspeed it is the scale factor's s·V (:func:`man_sim.nav.tuning.carried`)",
@@ -298,13 +298,6 @@ class Architecture:
             if b not in BLOCKS:
                 raise ValueError(f"{self.name}: unknown block {b!r}")
         return replace(self, blocks=self.blocks + new) if new else self
-
-    def with_model_error(self) -> Architecture:
-        """This filter with the VDM model-error block ``model_force`` (:data:`BLOCKS`): what a
-        VDM filter runs as when it is told that its model has a structural residual
-        (:class:`man_sim.nav.tuning.Expectation`). A filter without the force rows is returned
-        as it is."""
-        return self.with_blocks("model_force") if self.uses("force") else self
 
 
 _NAV, _BIAS = ("nav",), ("gyro_bias", "accel_bias")
