@@ -107,13 +107,13 @@ EDITS: dict[str, tuple[str, str, str]] = {
     # --- Add a state block
     "B1": (
         "nav/layout.py",
-        '"gyro_bias", "accel_bias", "gyro_scale", "wind", "baro_bias", "airspeed_scale", "rates",\n    "accel_scale", "mag_bias", "model_force", "airspeed_bias", "vane_bias", "mag_declination",\n)',
-        '"gyro_bias", "accel_bias", "gyro_scale", "wind", "baro_bias", "airspeed_scale", "rates",\n    "accel_scale", "mag_bias", "model_force", "airspeed_bias", "vane_bias", "mag_declination",\n    "pitot_bias",\n)',
+        '"gyro_bias", "accel_bias", "gyro_scale", "wind", "baro_bias", "airspeed_scale", "rates",\n    "accel_scale", "mag_bias", "model_force", "airspeed_bias", "vane_bias", "mag_declination",\n    "wind_mean",\n)',
+        '"gyro_bias", "accel_bias", "gyro_scale", "wind", "baro_bias", "airspeed_scale", "rates",\n    "accel_scale", "mag_bias", "model_force", "airspeed_bias", "vane_bias", "mag_declination",\n    "wind_mean", "pitot_bias",\n)',
     ),
     "B2": (
         "nav/layout.py",
-        " B_MAG_DECLINATION) = range(N_SLOTS)",
-        " B_MAG_DECLINATION, B_PITOT_BIAS) = range(N_SLOTS)",
+        " B_MAG_DECLINATION, B_WIND_MEAN) = range(N_SLOTS)",
+        " B_MAG_DECLINATION, B_WIND_MEAN, B_PITOT_BIAS) = range(N_SLOTS)",
     ),
     "B3": (
         "nav/registry.py",

@@ -171,6 +171,7 @@ def test_derived_tuning_follows_the_error_model():
         MECH_VRW,
         TURB_FRACTION,
         Expectation,
+        carried,
         derive,
     )
     from man_sim.sensors import SensorConfig, resolve_grade
@@ -200,10 +201,20 @@ def test_derived_tuning_follows_the_error_model():
     assert t.tune[L.T_TURB_Z] == 0  # calm air: no sub-step turbulence
     assert tw.tune[L.T_VDM_K] == pytest.approx(0.1**2 * 2 * 10.0 / dt)
     assert tw.tune[L.T_WIND_SIGMA2_K] == 0  # full estimates the wind
-    # ... and through the outage as w̄ + a Gauss-Markov deviation of the turbulence's σ, τ
-    assert (tw.tune[L.T_WIND_GM_TAU_H], tw.tune[L.T_WIND_GM_TAU_V]) == (10.5, 4.0)
-    assert tw.tune[L.T_WIND_GM_VAR_H] == pytest.approx(2.1**2 * (1 + 10.5 / (10.5 + 20.0)))
-    assert t.tune[L.T_WIND_GM_TAU_H] == 0  # calm air: the wind walks
+    # told of turbulence, the filter carries the mean wind m and its wind is m + a Gauss-Markov
+    # turbulence of Dryden's σ, τ; told calm air it carries no mean and its wind is a constant
+    fw = carried(full, SensorConfig(), wind)
+    assert fw.has("wind_mean") and not carried(full, SensorConfig(), calm).has("wind_mean")
+    assert not carried(base, SensorConfig(), wind).has("wind_mean")  # it has no wind states
+    tm = derive(fw, g, SensorConfig(), wind, dt, 0.68, 400.0)
+    assert (tm.tune[L.T_WIND_GM_TAU_H], tm.tune[L.T_WIND_GM_TAU_V]) == (10.5, 4.0)
+    assert (tm.tune[L.T_WIND_GM_VAR_H], tm.tune[L.T_WIND_GM_VAR_V]) == pytest.approx(
+        (2.1**2, 1.5**2)
+    )
+    wm = fw.layout().block("wind_mean")
+    np.testing.assert_allclose(tm.q[wm], 1e-4 * dt)
+    assert tw.tune[L.T_WIND_GM_TAU_H] == 0  # no mean block: no Gauss-Markov model
+    assert t.tune[L.T_WIND_GM_TAU_H] == 0  # calm air
     tb = derive(base, g, SensorConfig(), wind, dt, 0.68, 400.0)
     assert tb.tune[L.T_WIND_SIGMA2_K] == pytest.approx(
         8.5**2 * 2 * 300 / dt + 2.1**2 * 2 * 10.5 / dt
@@ -469,7 +480,7 @@ def test_no_default_architecture_worse_than_ins_in_wind(grade, nseed):
     """Issue 10, point 5: in moderate wind at 10 % VDM error no default-formulation
     architecture ends the outage with more mean velocity or horizontal drift than INS alone.
     The ``wind`` architecture (no air data) holds this only because its outage wind is bounded
-    (Gauss-Markov about the GPS-phase mean, :mod:`man_sim.nav.tuning`): as a random walk it
+    (a Gauss-Markov turbulence about the mean wind, :mod:`man_sim.nav.tuning`): as a random walk it
     reached 61 m/s against INS alone's 55 (automotive, 0 %). With the tactical IMU the
     architectures without an altimeter or a magnetometer barely aid (4.24 against 4.68 m/s over
     the issue's 10 seeds) and differ from INS alone mostly by their own GPS-phase calibration,
@@ -489,3 +500,67 @@ def test_no_default_architecture_worse_than_ins_in_wind(grade, nseed):
             a, b = np.mean([r[m] for r in rows]), np.mean([r[m] for r in ins])
             print(grade, arch, m, round(a, 3), round(b, 3))
             assert a <= b, (grade, arch, m)
+
+
+@pytest.mark.slow
+def test_mean_wind_learned_with_gps_and_held_through_the_outage():
+    """The wind as its mean plus a Gauss-Markov turbulence (:func:`man_sim.nav.strapdown.
+    wind_pull`): over 60 s of GPS in moderate turbulence (Dryden σ_u ≈ 2.1 m/s, τ = L_u/V ≈
+    10.5 s) the mean wind m is known to about σ√(2τ/T) ≈ 1.3 m/s, not better; through the
+    outage only the INS (against the air data) observes it, so its σ shrinks slowly with a
+    tactical IMU (to ≈ 0.6 m/s after 300 s) and never grows; its error at the outage and at the
+    end lies within 3σ of the truth's mean wind over the outage; and the wind block does not
+    make ``airspeed_altimeter`` worse. With the former model (a GM about a 20 s
+    running mean whose error decayed in τ) the filter's outage wind was ±0.6 m/s of what it
+    knew to ±1.3, and the wind block cost 81 → 122 m (tactical, 4 seeds)."""
+    from man_sim.core.earth import radii
+    from man_sim.study import pipeline as pl
+    from man_sim.study.inputs import nav_inputs
+    from man_sim.study.streams import sensors_for, truth_for
+
+    st = Settings(study_seed=2026)
+    aa = registry.get("airspeed_altimeter")
+    hpos = {}
+    for arch in (aa, aa.with_blocks("wind")):
+        for seed in range(3):
+            key = RunKey("racetrack_outage", seed, arch, "tactical", 0.0, "moderate",
+                         aiding="calibrated", truth="nonlinear")  # fmt: skip
+            spec = pl.resolve_run(key, st)
+            _, truth, _ = truth_for(key, st)
+            log = sensors_for(spec)
+            inp = nav_inputs(truth, log, spec.control_delay_s, spec.sensors_told)
+            s0 = pl.start_for(spec, inp, log)
+            prob = pl.strapdown_problem(spec, inp, s0)
+            res = prob.run()
+            assert res.status == "ok"
+            k0, t = s0.k0, inp.t
+            la0, h0 = inp.truth9[k0, L.LAT], inp.truth9[k0, L.H]
+            rn, re = radii(la0)
+            d = (res.x[-1, :2] - inp.truth9[-1, :2]) * [rn + h0, (re + h0) * math.cos(la0)]
+            hpos.setdefault(arch.n, []).append(float(np.hypot(*d)))
+            if not prob.arch.has("wind"):
+                continue
+            lay = prob.arch.layout()
+            im, iw = lay.block("wind_mean"), lay.block("wind")
+            sig0 = np.sqrt(res.P_diag[k0, im])
+            sig1 = np.sqrt(res.P_diag[-1, im])
+            wt = np.c_[[np.interp(t, truth.col("t"), truth.col(c)) for c in ("wn", "we")]].T
+            mean_out = wt[k0:].mean(axis=0)
+            assert np.all((0.6 < sig0) & (sig0 < 2.5)), sig0
+            assert np.all((0.3 * sig0 < sig1) & (sig1 <= 1.01 * sig0)), (sig0, sig1)
+            assert np.all(np.abs(res.x[k0, im] - mean_out) < 3 * sig0), (res.x[k0, im], mean_out)
+            assert np.all(np.abs(res.x[-1, im] - mean_out) < 3 * sig1), (res.x[-1, im], mean_out)
+            err = (res.x[k0:, iw][:, :2] - wt[k0:]).mean(axis=0)
+            assert np.all(np.abs(err) < 3 * sig0), err
+            print(
+                seed,
+                "sigma_m",
+                sig0.round(2),
+                sig1.round(2),
+                "m err",
+                (res.x[k0, im] - mean_out).round(2),
+                (res.x[-1, im] - mean_out).round(2),
+            )
+    a, b = (np.array(v) for v in hpos.values())
+    print("hpos airspeed_altimeter", a.round(1), "with wind", b.round(1))
+    assert b.mean() <= max(1.1 * a.mean(), a.mean() + 2 * np.std(b - a, ddof=1) / np.sqrt(3))

@@ -50,11 +50,12 @@ WS_FX, WS_FY, WS_FZ, WS_TAS, WS_ALPHA, WS_BETA = range(6)
 BLOCK_SLOTS: tuple[str, ...] = (
     "gyro_bias", "accel_bias", "gyro_scale", "wind", "baro_bias", "airspeed_scale", "rates",
     "accel_scale", "mag_bias", "model_force", "airspeed_bias", "vane_bias", "mag_declination",
+    "wind_mean",
 )
 N_SLOTS = len(BLOCK_SLOTS)
 (B_GYRO_BIAS, B_ACCEL_BIAS, B_GYRO_SCALE, B_WIND, B_BARO_BIAS, B_AIRSPEED_SCALE, B_RATES,
  B_ACCEL_SCALE, B_MAG_BIAS, B_MODEL_FORCE, B_AIRSPEED_BIAS, B_VANE_BIAS,
- B_MAG_DECLINATION) = range(N_SLOTS)
+ B_MAG_DECLINATION, B_WIND_MEAN) = range(N_SLOTS)
 
 # ---------------------------------------------------------------- strapdown measurement rows
 #: Row kinds of the strapdown formulation, with their sizes, in packing order.
@@ -95,9 +96,8 @@ TUNE_NAMES: tuple[str, ...] = (
     "wind_sigma2_k",  # unknown wind σ²·k for architectures without wind states ((m/s)²)
     "force_gate",  # χ²(3) gate of the force rows' normalised innovation (0: no gate)
     "turb_x", "turb_y", "turb_z",  # sub-step turbulence as an equivalent wind error² ((m/s)²)
-    "wind_gm_tau_h", "wind_gm_tau_v",  # outage wind Gauss-Markov correlation times (s; 0: walk)
-    "wind_gm_var_h", "wind_gm_var_v",  # ... and its stationary variances about w̄ ((m/s)²)
-    "wind_mean_tau",  # time constant (s) of w̄, the GPS-phase running mean of the wind estimate
+    "wind_gm_tau_h", "wind_gm_tau_v",  # turbulence Gauss-Markov correlation times (s; 0: walk)
+    "wind_gm_var_h", "wind_gm_var_v",  # ... and its stationary variances about the mean ((m/s)²)
     "yaw_consider",  # 1: yaw is a Schmidt consider state of the outage updates (see strapdown)
     "r_beta0",  # synthetic sideslip (rad²)
     "model_tau",  # correlation time (s) of the VDM's structural force residual (Gauss-Markov)
@@ -105,7 +105,7 @@ TUNE_NAMES: tuple[str, ...] = (
 N_TUNE = len(TUNE_NAMES)
 (T_R_FX, T_R_FY, T_R_FZ, T_VDM_K, T_R_TAS, T_R_ALPHA, T_R_BETA, T_R_BARO, T_R_MAG, T_R_GPS_LAT, T_R_GPS_LON,
  T_R_GPS_H, T_R_GPS_V, T_ACCEL_SF_Q, T_ACCEL_SF_R, T_ACCEL_SF_TAU, T_WIND_SIGMA2_K, T_FORCE_GATE, T_TURB_X, T_TURB_Y,
- T_TURB_Z, T_WIND_GM_TAU_H, T_WIND_GM_TAU_V, T_WIND_GM_VAR_H, T_WIND_GM_VAR_V, T_WIND_MEAN_TAU, T_YAW_CONSIDER, T_R_BETA0,
+ T_TURB_Z, T_WIND_GM_TAU_H, T_WIND_GM_TAU_V, T_WIND_GM_VAR_H, T_WIND_GM_VAR_V, T_YAW_CONSIDER, T_R_BETA0,
  T_MODEL_TAU) = range(N_TUNE)
 
 # ---------------------------------------------------------------- thesis formulation

@@ -84,8 +84,9 @@ BLOCKS: dict[str, Block] = {
               "Δv = Δv~ − M_a[:, z] Δv~_z; random constant, always a consider block)",
               L.B_ACCEL_SCALE),
         Block("wind", ("wn", "we", "wd"), ("m/s",) * 3,
-              "wind NED: a random walk while GPS is fused, then its GPS-phase mean plus a "
-              "Gauss-Markov turbulence (outage)", L.B_WIND, dynamic=True),
+              "wind NED, w = m + d: the mean m (``wind_mean``) plus a Gauss-Markov turbulence d "
+              "of Dryden's σ and τ = L/V; a random constant when the filter is told calm air",
+              L.B_WIND, dynamic=True),
         Block("baro_bias", ("bb",), ("m",), "altimeter bias (random walk of its drift)",
               L.B_BARO_BIAS),
         Block("airspeed_scale", ("sf_tas",), ("-",),
@@ -109,6 +110,10 @@ BLOCKS: dict[str, Block] = {
               "error of the told Earth field's declination (the WMM's): the compass sees "
               "C_n^b R_z(δD) mⁿ (random constant), carried by a filter told of a WMM "
               "declination uncertainty that fuses the magnetometer", L.B_MAG_DECLINATION),
+        Block("wind_mean", ("wm_n", "wm_e"), ("m/s", "m/s"),
+              "mean horizontal wind m, NED, about which the turbulence of the ``wind`` block "
+              "is a Gauss-Markov process (random constant with a slow walk), carried by a wind "
+              "filter told of turbulence", L.B_WIND_MEAN),
         # <recipe: a new block>
     )
 }

@@ -117,10 +117,9 @@ GATE_RUN = 5
 #: Status codes of the kernel (``code``): ok, (n+λ)P not positive definite, S not positive
 #: definite, a non-finite state or covariance.
 OK, BAD_P, BAD_S, NON_FINITE = 0, 1, 2, 3
-#: The run's counters and switches in ``Work.stat``: force samples gated in a row, gated in all,
-#: the outage wind's Gauss-Markov model on, w̄ has a value (integers, so that the stages take
-#: no literal scalars: one compiled specialisation each).
-ST_RUN_GATED, ST_N_GATED, ST_GM_ON, ST_HAVE_WBAR = range(4)
+#: The run's counters in ``Work.stat``: force samples gated in a row, gated in all (integers,
+#: so that the stages take no literal scalars: one compiled specialisation each).
+ST_RUN_GATED, ST_N_GATED = range(2)
 
 
 # =============================================================================================
@@ -202,13 +201,10 @@ WORK_FIELDS: tuple[tuple[str, str], ...] = (
     ("fbar", "(3,) low-passed specific force (accelerometer scale term)"),
     ("wsen", "(6,) wind sensitivities, WSEN_NAMES"),
     ("use", "(N_KINDS,) int64 1 for the row kinds fused this step"),
-    ("stat", "(4,) int64 the run's counters and switches, ST_* below"),
+    ("stat", "(2,) int64 the run's counters, ST_* below"),
     ("fr", "(nc + 1,) int64 the states frozen this update"),
     ("xc", "(nc + 1,) their means"),
     ("Pcc", "(nc + 1, nc + 1) their covariance"),
-    ("wbar", "(3,) w̄: the GPS-phase mean wind, NED"),
-    ("wvar", "(3,) its variance at the outage"),
-    ("gmphi", "(3,) the Gauss-Markov factors of this step"),
     ("x9", "(9,) the navigation state (heading frame), for its NED covariance"),
     ("P9k", "(9, 9) the navigation block of P, rotated to NED every dec steps"),
 )
@@ -223,11 +219,10 @@ def _work(n, nc):
                 np.empty((ns, 9)), np.empty((ns, 3)), np.empty((ns, 3)), np.empty((ns, n)),
                 np.empty((n, ns)), np.empty((ns, L.M_MAX)), np.zeros(L.M_MAX), np.empty(L.M_MAX),
                 np.empty(L.M_MAX), np.empty(L.M_MAX, dtype=np.int64), np.empty(n), np.zeros(3),
-                np.zeros(6), np.zeros(L.N_KINDS, dtype=np.int64), np.zeros(4, dtype=np.int64),
+                np.zeros(6), np.zeros(L.N_KINDS, dtype=np.int64), np.zeros(2, dtype=np.int64),
                 np.empty(nc + 1, dtype=np.int64),
                 np.empty(nc + 1),
-                np.empty((nc + 1, nc + 1)), np.zeros(3), np.zeros(3), np.ones(3),
-                np.empty(L.NAV), np.empty((L.NAV, L.NAV)))
+                np.empty((nc + 1, nc + 1)), np.empty(L.NAV), np.empty((L.NAV, L.NAV)))
 # fmt: on
 
 
@@ -563,35 +558,34 @@ def accel_scale_q(k, dt, inp, cfg, w):
 
 
 @inner
-def wind_pull(k, dt, inp, cfg, x, P, w):
-    """Through the outage the wind is w̄ (its estimate when GPS was lost) plus a first-order
-    Gauss-Markov deviation: w⁻ = w̄ + φ(w − w̄), φ = e^(−dt/τ), Q = σ²(1 − φ²), applied in NED
-    to every propagated point (the wind is a dynamic block of the predict). Sets ``ST_GM_ON``
-    from the first outage step."""
+def wind_pull(dt, cfg, w):
+    """The wind as its mean plus turbulence, w = m + d (Etkin 1972 §13; Gelb 1974 §3.8): the
+    mean m (``wind_mean``, horizontal NED, a static block: a random constant with a slow walk)
+    and d a first-order Gauss-Markov process of Dryden's σ and τ = L/V at the flight height,
+    applied in NED to every propagated point (the wind is a dynamic block of the predict):
+
+        w_h⁻ = m + φ_h (w_h − m),   w_D⁻ = φ_v w_D,   φ = e^(−dt/τ),   Q = σ²(1 − φ²).
+
+    With GPS the filter learns m as the mean of what it sees of w (its σ then says how well a
+    short GPS phase knows the mean of a turbulent wind); through the outage the turbulence
+    stays bounded about m, and m's error stays a constant of the outage, as it is. A no-op
+    without the mean block (a filter told calm air: the wind is a random constant)."""
     iw = cfg.lay[L.B_WIND]
+    im = cfg.lay[L.B_WIND_MEAN]
     tune = cfg.tune
-    if iw < 0 or inp.t[k] < cfg.t_out or tune[L.T_WIND_GM_TAU_H] <= 0.0:
+    if iw < 0 or im < 0 or tune[L.T_WIND_GM_TAU_H] <= 0.0:
         return
-    if w.stat[ST_GM_ON] == 0:  # the deviation's variance also holds w̄'s own error
-        w.stat[ST_GM_ON] = 1
-        for j in range(3):
-            w.wvar[j] = P[iw + j, iw + j]
-        if w.stat[ST_HAVE_WBAR] == 0:
-            w.wbar[0], w.wbar[1] = _rz(x[iw], x[iw + 1], math.cos(x[L.YAW]), math.sin(x[L.YAW]))
-            w.wbar[2] = x[iw + 2]
-    for j in range(3):
-        tau = tune[L.T_WIND_GM_TAU_H] if j < 2 else tune[L.T_WIND_GM_TAU_V]
-        var = (tune[L.T_WIND_GM_VAR_H] if j < 2 else tune[L.T_WIND_GM_VAR_V]) + w.wvar[j]
-        phi = math.exp(-dt / tau)
-        w.gmphi[j] = phi
-        w.Qk[iw + j] = var * (1.0 - phi * phi)
-    Sf, wbar, gmphi = w.Sf, w.wbar, w.gmphi
+    ph = math.exp(-dt / tune[L.T_WIND_GM_TAU_H])
+    pv = math.exp(-dt / tune[L.T_WIND_GM_TAU_V])
+    w.Qk[iw] = w.Qk[iw + 1] = tune[L.T_WIND_GM_VAR_H] * (1.0 - ph * ph)
+    w.Qk[iw + 2] = tune[L.T_WIND_GM_VAR_V] * (1.0 - pv * pv)
+    Sf, CSF = w.Sf, w.CSF
     for s in range(Sf.shape[0]):
-        wn, we = _rz(Sf[s, iw], Sf[s, iw + 1], w.CSF[s, 0], w.CSF[s, 1])
-        wn = wbar[0] + gmphi[0] * (wn - wbar[0])
-        we = wbar[1] + gmphi[1] * (we - wbar[1])
-        Sf[s, iw], Sf[s, iw + 1] = _rz(wn, we, w.CSF[s, 0], -w.CSF[s, 1])
-        Sf[s, iw + 2] = wbar[2] + gmphi[2] * (Sf[s, iw + 2] - wbar[2])
+        wn, we = _rz(Sf[s, iw], Sf[s, iw + 1], CSF[s, 0], CSF[s, 1])
+        wn = Sf[s, im] + ph * (wn - Sf[s, im])
+        we = Sf[s, im + 1] + ph * (we - Sf[s, im + 1])
+        Sf[s, iw], Sf[s, iw + 1] = _rz(wn, we, CSF[s, 0], -CSF[s, 1])
+        Sf[s, iw + 2] = pv * Sf[s, iw + 2]
 
 
 @inner
@@ -945,21 +939,6 @@ def restore(nf, x, P, w):
             P[w.fr[i], w.fr[j]] = w.Pcc[i, j]
 
 
-@inner
-def wind_mean(dt, cfg, x, w):
-    """w̄, the running mean of the wind estimate over the GPS phase (time constant
-    ``wind_mean_tau``), in NED, until the outage wind model is on; sets ``ST_HAVE_WBAR``."""
-    iw = cfg.lay[L.B_WIND]
-    if iw < 0 or w.stat[ST_GM_ON] != 0 or cfg.tune[L.T_WIND_MEAN_TAU] <= 0.0:
-        return
-    b = math.exp(-dt / cfg.tune[L.T_WIND_MEAN_TAU]) if w.stat[ST_HAVE_WBAR] != 0 else 0.0
-    wn, we = _rz(x[iw], x[iw + 1], math.cos(x[L.YAW]), math.sin(x[L.YAW]))
-    w.wbar[0] = b * w.wbar[0] + (1.0 - b) * wn
-    w.wbar[1] = b * w.wbar[1] + (1.0 - b) * we
-    w.wbar[2] = b * w.wbar[2] + (1.0 - b) * x[iw + 2]
-    w.stat[ST_HAVE_WBAR] = 1
-
-
 @inlined
 def all_finite(x, P):
     """The state and the upper triangle of P are finite."""
@@ -1041,8 +1020,7 @@ def strapdown_kernel(inp, model, cfg, x0, P0):
     innovation gate left out. Each step: :func:`model_error_decay`, sigma points, :func:`propagate_points`,
     :func:`accel_scale_q`, :func:`wind_pull`, the predict (:func:`~man_sim.nav.ukf.
     predict_static_nb`), :func:`rows_this_step`, :func:`measure_points`, :func:`measurements`,
-    the update between :func:`freeze` and :func:`restore`, :func:`wind_mean`,
-    :func:`write_outputs`."""
+    the update between :func:`freeze` and :func:`restore`, :func:`write_outputs`."""
     t = inp.t
     N = t.shape[0]
     n = x0.shape[0]
@@ -1075,7 +1053,7 @@ def strapdown_kernel(inp, model, cfg, x0, P0):
             return X, Pd, P9, INN, BAD_P, k, w.stat[ST_N_GATED]
         propagate_points(k, dt, inp, model, cfg, x, w)
         ef2 = accel_scale_q(k, dt, inp, cfg, w)
-        wind_pull(k, dt, inp, cfg, x, P, w)
+        wind_pull(dt, cfg, w)
         # the predict transforms the dynamic states (navigation, wind: it turns with the heading
         # frame); every other block is static, a random walk or a constant
         predict_static_nb(cfg.wm, cfg.wc, w.Sf, L.YAW, cfg.nd, x, P, w.DX, w.WDT, w.Qk)
@@ -1088,7 +1066,6 @@ def strapdown_kernel(inp, model, cfg, x0, P0):
             return X, Pd, P9, INN, BAD_S, k, w.stat[ST_N_GATED]
         restore(nf, x, P, w)
         x[L.YAW] = wrap_pi_exact_nb(x[L.YAW])
-        wind_mean(dt, cfg, x, w)
         if not all_finite(x, P):
             return X, Pd, P9, INN, NON_FINITE, k, w.stat[ST_N_GATED]
         write_outputs(k, m, cfg, x, P, w, X, Pd, P9, INN)

@@ -21,20 +21,26 @@ Everything is per filter step of ``dt`` s (variances in state/measurement units�
   force f~ = Δv/dt has variance VRW²/dt.
 * **Random-walk states** get their PSD: bias residuals S = 2σ_GM²/T_c + K² (σ_GM = B/0.6174;
   the short-term growth of the grade's Gauss-Markov bias, as the GPS/INS EKF), the altimeter
-  drift its density², the wind 3σ²/τ per axis — the high-frequency limit of a Dryden lateral/
-  vertical spectrum Φ(ω) = σ²(τ/π)(1 + 3τ²ω²)/(1 + τ²ω²)² (ω²Φ → 3σ²/(πτ), i.e. the increment
-  variance of a random walk of PSD 3σ²/τ), with σ, τ = L/V of MIL-F-8785C at the flight height.
-  That walk holds while GPS is fused.
-* **The wind through the outage** is bounded, not a walk: w = w̄ + δ, w̄ the running mean of the
-  wind estimate over the GPS phase (time constant τ_m = 20 s) and δ a first-order Gauss-Markov
-  process of the turbulence's σ and τ = L/V (Dryden's u spectrum exactly, its v/w ones to first
-  order): w⁻ = w̄ + φ(w − w̄), φ = e^(−dt/τ), Q = σ_δ²(1 − φ²), with σ_δ² = σ²(1 + τ/(τ + τ_m))
-  (the turbulence plus what of it the running mean still holds) + P_ww at the outage (w̄'s own
-  error). A walk would let a filter without air data (``wind``) move velocity and wind
-  together without bound. In calm air (σ = 0) the wind is a random constant, learned in the
-  GPS phase: a walk (the former floor of 1e-4 (m/s)²/s), with nothing to observe it in the
-  outage, let the wind estimate and the ground velocity wander together (measured on
-  ``racetrack_outage``, 3 seeds: ``full`` 7-24 m against ``baseline``'s 0.3-3.6 m).
+  drift its density².
+* **The wind** of a filter told of turbulence is its mean plus the turbulence, w = m + d
+  (Etkin 1972 §13): m the ``wind_mean`` block (horizontal, a random constant with a walk of
+  :data:`WIND_Q_FLOOR`), d a first-order Gauss-Markov process of Dryden's σ and τ = L/V at the
+  flight height (MIL-F-8785C; its u spectrum exactly, its v/w ones to first order):
+  w_h⁻ = m + φ(w_h − m), w_D⁻ = φ w_D, φ = e^(−dt/τ), Q = σ²(1 − φ²)
+  (:func:`man_sim.nav.strapdown.wind_pull`), from t = 0. With GPS the filter learns m as the
+  mean of the wind it sees, and m's σ says how well a short GPS phase knows the mean of a
+  turbulent wind (about σ√(2τ/T): 1.3 m/s after 60 s in moderate turbulence). Through the
+  outage d stays bounded about m and m's error is a constant of the outage, as it is. The
+  former model, w̄ + δ with w̄ a 20 s running mean of the GPS phase and δ a Gauss-Markov process
+  whose variance also held w̄'s error, let that error decay in τ: the filter believed the
+  outage's mean wind to ±0.6 m/s when it knew it to ±1.3, pulled its velocity to it, and a wind
+  block made ``airspeed_altimeter`` worse (81 → 122 m, tactical, 4 seeds). A wind block without
+  the mean (built by hand: :func:`carried` always adds it in turbulence) walks with the PSD
+  3σ²/τ of :func:`wind_psd`, the high-frequency limit of a Dryden spectrum
+  Φ(ω) = σ²(τ/π)(1 + 3τ²ω²)/(1 + τ²ω²)². In calm air (σ = 0) the wind is a random constant:
+  a walk, with nothing to observe it in the outage, let the wind estimate and the ground
+  velocity wander together (measured on ``racetrack_outage``, 3 seeds: ``full`` 7-24 m against
+  ``baseline``'s 0.3-3.6 m).
 * **Time-correlated errors the filter does not estimate** are whitened by their correlation
   count: an error of σ correlated over τ, seen every dt, is entered as white noise of variance
   σ²·k with k = 2τ/dt, which gives the same low-frequency PSD (Gelb 1974 §4.5; Bar-Shalom et
@@ -111,9 +117,6 @@ TAU_ACCEL_MEAN = 5.0
 TAU_MAG_RESIDUAL = 10.0
 #: Horizon (s) over which constant errors are whitened (the outage length of the studies).
 HORIZON_S = 300.0
-#: Time constant (s) of w̄, the running mean of the wind estimate over the GPS phase, about
-#: which the outage wind is a Gauss-Markov process.
-TAU_WIND_MEAN = 20.0
 #: Mean-wind random walk beside the turbulence's ((m/s)²/s): lets the wind state follow a slow
 #: change of the mean wind (none in calm air, :func:`wind_psd`).
 WIND_Q_FLOOR = 1e-4
@@ -184,7 +187,10 @@ def carried(arch, sensors, expect: Expectation):
     ``model_force`` when its linear model has a structural residual (``expect.vdm_structural``)
     and it fuses the force rows, ``vane_bias`` when the vanes have an offset residual and it
     fuses them, ``mag_declination`` when the Earth field it is told has a declination
-    uncertainty (the WMM's) and it fuses the magnetometer. Told of none (the ``ideal`` world, the ``linear`` truth), it is ``arch`` itself.
+    uncertainty (the WMM's) and it fuses the magnetometer, ``wind_mean`` when it estimates the
+    wind and is told of turbulence (the wind is then its mean plus a Gauss-Markov turbulence,
+    :func:`man_sim.nav.strapdown.wind_pull`). Told of none (the ``ideal`` world, the
+    ``linear`` truth, calm air), it is ``arch`` itself.
 
     Not carried: ``airspeed_bias``. At the one airspeed a sortie holds, the pitot bias b and the
     scale factor's s·V are one error (the GPS phase leaves b's σ at 0.29 of its 0.30 m/s prior),
@@ -200,6 +206,8 @@ def carried(arch, sensors, expect: Expectation):
         add.append("vane_bias")
     if arch.uses("mag") and sensors.mag.declination_sigma_deg > 0:
         add.append("mag_declination")
+    if arch.estimates("wind") and expect.turb_sigma[0] > 0.0:
+        add.append("wind_mean")
     return arch.with_blocks(*add)
 
 
@@ -342,6 +350,14 @@ def derive(arch, grade, sensors, expect: Expectation, dt: float, lat0: float, h0
         else:
             p0[s] = WIND_SIGMA0_GPS if expect.gps_start else max(expect.wind_sigma, 0.5)
         q[s] = wind_psd(expect) * dt
+    if arch.has("wind_mean"):  # w = m + d: the turbulence's Q comes from its Gauss-Markov model
+        s = lay.block("wind_mean")
+        p0[s] = WIND_SIGMA0_GPS if expect.gps_start else max(expect.wind_sigma, 0.5)
+        q[s] = WIND_Q_FLOOR * dt
+        if not expect.gps_start:  # the wind's own σ: the mean's and the turbulence's
+            iw = lay.block("wind")
+            (sh, sv) = expect.turb_sigma
+            p0[iw] = [math.hypot(p0[s][0], sh)] * 2 + [sv]
     if arch.has("baro_bias"):
         s = lay.block("baro_bias")
         p0[s] = math.sqrt(1.0 + sensors.baro.bias**2 + static_error_var(sensors.baro, expect))
@@ -451,13 +467,10 @@ def derive(arch, grade, sensors, expect: Expectation, dt: float, lat0: float, h0
     # in turbulence, without a heading sensor, the outage's updates leave the yaw alone (a Schmidt
     # consider state; :mod:`man_sim.nav.strapdown`, "Heading in the outage")
     t[L.T_YAW_CONSIDER] = float(expect.turb_sigma[0] > 0.0 and not arch.uses("mag"))
-    if arch.has("wind") and expect.turb_sigma[0] > 0.0:
-        # outage wind: w̄ + Gauss-Markov deviation (module docstring)
+    if arch.has("wind_mean"):  # the turbulence about the mean wind (strapdown.wind_pull)
         (sh, sv), (th, tv) = expect.turb_sigma, expect.turb_tau
         t[L.T_WIND_GM_TAU_H], t[L.T_WIND_GM_TAU_V] = th, tv
-        t[L.T_WIND_GM_VAR_H] = sh * sh * (1.0 + th / (th + TAU_WIND_MEAN))
-        t[L.T_WIND_GM_VAR_V] = sv * sv * (1.0 + tv / (tv + TAU_WIND_MEAN))
-        t[L.T_WIND_MEAN_TAU] = TAU_WIND_MEAN
+        t[L.T_WIND_GM_VAR_H], t[L.T_WIND_GM_VAR_V] = sh * sh, sv * sv
     if not arch.has("wind"):
         st, tt = expect.turb_sigma[0], expect.turb_tau[0]
         t[L.T_WIND_SIGMA2_K] = expect.wind_sigma**2 * 2.0 * T / dt + st * st * 2.0 * tt / dt
