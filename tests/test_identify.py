@@ -53,6 +53,22 @@ def test_identification_of_the_models_own_data_is_exact():
         assert res.airframe.coeffs[n] == pytest.approx(af.coeffs[n], rel=1e-8, abs=1e-10), n
     assert all(f.r2 > 1 - 1e-12 for f in res.fits.values() if math.isfinite(f.r2))
     assert all(all(f.identifiable) for f in res.fits.values())
+    assert max(res.structural) < 1e-9  # its own force residual
+
+
+def test_the_force_residual_is_the_smoothed_rms_of_measured_less_modelled_force():
+    """:func:`~man_sim.nav.identify.force_residual_sigma`: white noise of σ on the measured
+    specific force is averaged down by the 1 s mean (100 samples: σ/10), a constant offset is
+    kept whole, and the model's own data has none."""
+    af = load_airframe(default_xml())
+    d = _synthetic(af, n=20000)
+    g = np.random.default_rng(3)
+    noisy = dataclasses.replace(d, f=d.f + 0.5 * g.standard_normal(d.f.shape))
+    s = np.array(ident.force_residual_sigma(noisy, af))
+    np.testing.assert_allclose(s, 0.05, rtol=0.15)
+    off = dataclasses.replace(d, f=d.f + [0.2, 0.0, -0.1])
+    np.testing.assert_allclose(ident.force_residual_sigma(off, af), [0.2, 0.0, 0.1], atol=1e-9)
+    np.testing.assert_allclose(ident.force_residual_sigma(d, af), 0.0, atol=1e-9)
 
 
 def test_a_surface_that_never_moves_is_not_identifiable_and_keeps_the_file_value():

@@ -38,7 +38,7 @@ import pandas as pd
 
 from man_sim.core import truth as T
 from man_sim.core.airframe import COEFF_NAMES, Airframe
-from man_sim.nav.vdm import thrust_nb
+from man_sim.nav.vdm import forces_moments_batch, thrust_nb
 
 #: The six coefficient axes, in the order of :data:`~man_sim.core.airframe.COEFF_NAMES`.
 AXES: tuple[str, ...] = ("CL", "CD", "CY", "Cl", "Cm", "Cn")
@@ -209,13 +209,16 @@ class AxisFit:
 
 @dataclass
 class Identification:
-    """The identified coefficients of every axis (:func:`identify`)."""
+    """The identified coefficients of every axis (:func:`identify`), and ``structural``: the
+    identified model's own force residual over its sortie (:func:`force_residual_sigma`), what
+    a filter flying this model is told of its structural error."""
 
     fits: dict[str, AxisFit]
     airframe: Airframe
     n_samples: int
     source: str
     notes: dict = field(default_factory=dict)
+    structural: tuple[float, float, float] = (0.0, 0.0, 0.0)
 
     def coefficients(self) -> dict[str, float]:
         """Every identified coefficient's estimate (the file's value where not identifiable)."""
@@ -306,7 +309,39 @@ def identify(d: FlightData, af: Airframe, names: tuple[str, ...] = COEFF_NAMES) 
             tuple(partner),
         )
     out = replace(af, coeffs=MappingProxyType(new), perturbation={"identified": d.source})
-    return Identification(fits, out, int(len(d.t)), d.source, {"file": dict(af.coeffs)})
+    return Identification(
+        fits, out, int(len(d.t)), d.source, {"file": dict(af.coeffs)}, force_residual_sigma(d, out)
+    )
+
+
+#: Window (s) of the moving mean that takes the accelerometers' white noise out of a force
+#: residual before its RMS (:func:`force_residual_sigma`): what stays is correlated over more
+#: than a second, the part the ``model_force`` block carries (a Gauss-Markov process of τ = 10 s,
+#: :data:`man_sim.nav.tuning.TAU_MODEL_FORCE`).
+RESIDUAL_WINDOW_S = 1.0
+
+
+def force_residual_sigma(
+    d: FlightData, af: Airframe, window_s: float = RESIDUAL_WINDOW_S
+) -> tuple[float, float, float]:
+    """(σ_x, σ_y, σ_z) m/s², body axes: the RMS over the data of the measured specific force
+    less the airframe's, f − (F_aero + T x̂)/m at the data's own air data, air-relative rates and
+    surfaces, each axis smoothed by a moving mean of ``window_s``. Measured data only: a user
+    who identified the model has this, not its residual against the true aircraft."""
+    F = forces_moments_batch(
+        af.coeff_vector(), af.params_vector(), d.V, d.alpha, d.beta, d.p, d.q, d.r,
+        d.de, d.da, d.dr, d.throttle, d.rho,
+    )  # fmt: skip
+    model = F[:, :3].copy()
+    model[:, 0] += F[:, 6]
+    v = d.f - model / af.mass
+    ok = np.isfinite(v).all(axis=1)
+    v = v[ok]
+    n = max(1, int(round(window_s / float(np.median(np.diff(d.t))))))
+    if n > 1 and len(v) > n:
+        c = np.cumsum(np.vstack([np.zeros(3), v]), axis=0)
+        v = (c[n:] - c[:-n]) / n
+    return tuple(float(x) for x in np.sqrt(np.mean(v * v, axis=0)))
 
 
 def _collinearity(X: np.ndarray, cols, moving) -> tuple[np.ndarray, np.ndarray, list[str]]:

@@ -111,15 +111,6 @@ def _excitation(xml_truth: str, airspeed_mps: float) -> dict:
     return excite(trimmed(Path(xml_truth), airspeed_mps))
 
 
-def structural_sigma_of(xml_truth: Path, airframe, airspeed_mps: float) -> tuple[float, ...]:
-    """(σ_x, σ_y, σ_z) m/s²: :func:`structural_sigma` of a model given as an airframe (e.g.
-    one identified from flight data, :mod:`man_sim.study.sysid`) rather than read from a file:
-    the RMS of JSBSim's specific force less the airframe's over the same excitation."""
-    log = _excitation(str(Path(xml_truth).resolve()), float(airspeed_mps))
-    d = jsbsim_loads(log) - vdm_loads(airframe, log)
-    return tuple(float(v) for v in np.sqrt(np.mean(d[:, :3] ** 2, axis=0)) / airframe.mass)
-
-
 def force_residual(truth, airframe) -> np.ndarray:
     """(N,) |f − F_VDM/m| (m/s²) along a sortie: the specific force at the CG the truth logged
     against the VDM's (aerodynamic + thrust, :func:`man_sim.nav.vdm.forces_moments_batch`) at

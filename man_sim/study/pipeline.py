@@ -68,16 +68,17 @@ SERIES_COLUMNS: tuple[str, ...] = (
 
 
 @functools.lru_cache(maxsize=8)
-def identified_airframe(key: RunKey, settings: Settings):
-    """The airframe identified from the flight of :func:`man_sim.study.runspec.sysid_key`
-    (the study's identification sortie with the run's seed and world; cached per process)."""
-    return identify_run(sysid_key(key, settings), settings).result.airframe
+def identified_model(key: RunKey, settings: Settings):
+    """The :class:`~man_sim.nav.identify.Identification` of the flight of
+    :func:`man_sim.study.runspec.sysid_key` (the study's identification sortie with the run's
+    seed and world; cached per process): its airframe and its own force residual."""
+    return identify_run(sysid_key(key, settings), settings).result
 
 
 def resolve_run(key: RunKey, settings: Settings) -> RunSpec:
-    """:func:`man_sim.study.runspec.resolve`, with the identified airframe of a
+    """:func:`man_sim.study.runspec.resolve`, with the identified model of a
     ``vdm_source: identified`` run flown and fitted first."""
-    ident = identified_airframe(key, settings) if key.vdm_source == "identified" else None
+    ident = identified_model(key, settings) if key.vdm_source == "identified" else None
     return resolve(key, settings, identified=ident)
 
 

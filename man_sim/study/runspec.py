@@ -18,7 +18,8 @@ here, once, before the run starts; no later stage re-reads any of them:
 * the **control delay** the VDM sees, and what the strapdown filter is **told**
   (:class:`~man_sim.nav.tuning.Expectation`: its VDM error — at least :data:`VDM_FLOOR_PCT`
   against a nonlinear truth —, its linear model's structural residual against the aircraft
-  that flies, the wind, the trim airspeed).
+  that flies — for an identified model its own force residual over the identification
+  sortie, :func:`man_sim.nav.identify.force_residual_sigma` —, the wind, the trim airspeed).
 
 Random streams, from :func:`~man_sim.study.keys.root_seed` (study seed, scenario, seed):
 ``flight`` → the JSBSim/turbulence seed; ``sensors`` → :func:`man_sim.sensors.synthesize`
@@ -45,11 +46,12 @@ from man_sim.core.units import KT
 from man_sim.flight.scenario import Scenario, Wind, load_scenario
 from man_sim.flight.truth_model import truth_xml
 from man_sim.flight.wind import W20_KT, dryden_params, shear_speed
+from man_sim.nav.identify import Identification
 from man_sim.nav.tuning import Expectation
 from man_sim.sensors import ImuGrade, SensorConfig, aiding, resolve_grade
 from man_sim.sensors.mag import site_field
 from man_sim.study import design
-from man_sim.study.fidelity import structural_sigma, structural_sigma_of
+from man_sim.study.fidelity import structural_sigma
 from man_sim.study.keys import RunKey, Settings, root_seed
 
 
@@ -228,20 +230,20 @@ def airframe_for(
     sc: Scenario,
     root,
     pert: design.Perturbation | None,
-    identified: Airframe | None = None,
+    identified: Identification | None = None,
 ) -> Airframe:
     """The VDM's airframe: the scenario's aircraft (``vdm_source: file``) or the one identified
-    from the study's identification sortie (``identified``: the airframe
-    :func:`man_sim.study.pipeline.identified_airframe` fitted), perturbed by ``vdm_error`` and
+    from the study's identification sortie (``identified``: the identification
+    :func:`man_sim.study.pipeline.identified_model` fitted), perturbed by ``vdm_error`` and
     by a sample's ``coeff.``/``group.`` parameters."""
     af = load_airframe(sc.aircraft_xml())
     if key.vdm_source == "identified":
         if identified is None:
             raise ValueError(
-                "a vdm_source: identified run needs its identified airframe "
+                "a vdm_source: identified run needs its identified model "
                 "(man_sim.study.pipeline.resolve_run)"
             )
-        af = identified
+        af = identified.airframe
     if key.vdm_error > 0:
         af = af.perturbed(
             key.vdm_error,
@@ -254,7 +256,7 @@ def airframe_for(
     return af
 
 
-def resolve(key: RunKey, settings: Settings, identified: Airframe | None = None) -> RunSpec:
+def resolve(key: RunKey, settings: Settings, identified: Identification | None = None) -> RunSpec:
     """The :class:`RunSpec` of ``key`` under ``settings`` (module docstring). Raises
     :class:`~man_sim.core.errors.ConfigError` for a grade or sensor override that does not
     resolve; :func:`man_sim.study.pipeline.run_one` turns that into a row with status error."""
@@ -294,10 +296,8 @@ def resolve(key: RunKey, settings: Settings, identified: Airframe | None = None)
     if arch.formulation == "strapdown":
         structural = (0.0, 0.0, 0.0)
         if settings.filter_told != "mismatched" and arch.uses("force"):
-            if key.vdm_source == "identified":
-                structural = structural_sigma_of(
-                    flight_xml(key, sc, path), airframe, sc.autopilot.airspeed_mps
-                )
+            if key.vdm_source == "identified":  # what the identification's own residual says
+                structural = identified.structural
             else:
                 structural = structural_sigma(
                     flight_xml(key, sc, path), sc.aircraft_xml(path), sc.autopilot.airspeed_mps

@@ -244,6 +244,7 @@ def coefficients_document(run: SysidRun) -> dict:
             a: {"r2": float(f.r2), "residual_rms": float(f.resid_rms)} for a, f in res.fits.items()
         },
         "not_identifiable": [row.coefficient for row in tab.itertuples() if not row.identifiable],
+        "force_residual_mps2": dict(zip("xyz", res.structural, strict=True)),
         "coefficients": coeffs,
     }
 

@@ -73,6 +73,11 @@ def main(args) -> int:
     print(show[cols].to_string(index=False, float_format=lambda x: f"{x:.5g}"))
     for a, f in run.result.fits.items():
         print(f"{a}: R² {f.r2:.4f}, residual RMS {f.resid_rms:.3g}")
+    sx, sy, sz = run.result.structural
+    print(
+        f"force residual (1 s mean, body x/y/z): {sx:.3g} / {sy:.3g} / {sz:.3g} m/s² "
+        "(what a filter flying this model is told of its structural error)"
+    )
     bad = tab[~tab.identifiable]
     if len(bad):
         print("not identifiable (kept at the file's value): " + ", ".join(bad.coefficient))
