@@ -34,34 +34,34 @@ EDITS: dict[str, tuple[str, str, str]] = {
     # --- Add a row kind
     "R1": (
         "nav/layout.py",
-        '    ("beta0", 1),  # synthetic sideslip: beta = 0 as a measurement (PX4 EKF2, ArduPilot EKF3)\n)',
-        '    ("beta0", 1),  # synthetic sideslip: beta = 0 as a measurement (PX4 EKF2, ArduPilot EKF3)\n'
+        '    ("moment", 3),  # differenced gyro rates ω̇~ vs the VDM\'s J⁻¹(M − ω × Jω)\n)',
+        '    ("moment", 3),  # differenced gyro rates ω̇~ vs the VDM\'s J⁻¹(M − ω × Jω)\n'
         '    ("laser", 1),  # laser altimeter vs h\n)',
     ),
     "R2": (
         "nav/layout.py",
-        '"gps_vd", "pitot_tas", "beta_synth",\n)',
-        '"gps_vd", "pitot_tas", "beta_synth", "h_laser",\n)',
+        '    "wdot_p", "wdot_q", "wdot_r",\n)',
+        '    "wdot_p", "wdot_q", "wdot_r", "h_laser",\n)',
     ),
     "R3": (
         "nav/layout.py",
-        "M_GPS, M_PITOT, M_BETA0 = (sum(n for _, n in ROW_KINDS[:i]) for i in range(7))",
-        "M_GPS, M_PITOT, M_BETA0, M_LASER = (sum(n for _, n in ROW_KINDS[:i]) for i in range(8))",
+        "M_BETA0, M_MOMENT = (sum(n for _, n in ROW_KINDS[:i]) for i in range(8))",
+        "M_BETA0, M_MOMENT, M_LASER = (sum(n for _, n in ROW_KINDS[:i]) for i in range(9))",
     ),
     "R4": (
         "nav/layout.py",
-        "F_GPS, F_PITOT, F_BETA0 = range(7)",
-        "F_GPS, F_PITOT, F_BETA0, F_LASER = range(8)",
+        "F_GPS, F_PITOT, F_BETA0, F_MOMENT = range(8)",
+        "F_GPS, F_PITOT, F_BETA0, F_MOMENT, F_LASER = range(9)",
     ),
     "R5": (
         "nav/layout.py",
-        '    "model_tau",  # correlation time (s) of the VDM\'s structural force residual (Gauss-Markov)\n)',
-        '    "model_tau",  # correlation time (s) of the VDM\'s structural force residual (Gauss-Markov)\n    "r_laser",  # laser altimeter (m²)\n)',
+        '    "mom_turb_p", "mom_turb_q", "mom_turb_r",  # unknown turbulence rates² ((rad/s)², moment rows)\n)',
+        '    "mom_turb_p", "mom_turb_q", "mom_turb_r",  # unknown turbulence rates² ((rad/s)², moment rows)\n    "r_laser",  # laser altimeter (m²)\n)',
     ),
     "R6": (
         "nav/layout.py",
-        " T_MODEL_TAU) = range(N_TUNE)",
-        " T_MODEL_TAU, T_R_LASER) = range(N_TUNE)",
+        " T_MOM_TURB_R) = range(N_TUNE)",
+        " T_MOM_TURB_R, T_R_LASER) = range(N_TUNE)",
     ),
     "R7": (
         "nav/strapdown.py",

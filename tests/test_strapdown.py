@@ -132,6 +132,75 @@ def test_specific_force_is_the_vdm_force(vdm):
     np.testing.assert_allclose(f, ref, rtol=1e-12)
 
 
+def test_angular_accel_is_eulers_equation_of_the_vdm_moment(vdm):
+    """The moment rows' model: ω̇ = J⁻¹(M − ω × Jω), M the VDM's aerodynamic moment (the
+    reference implementation's), J the file's inertia with its product J_xz."""
+    from man_sim.nav.strapdown import angular_accel_nb
+    from tests.reference import forces_moments
+
+    af = vdm.airframe
+    V, a, b, p, q, r = 24.0, 0.07, -0.03, 0.1, -0.05, 0.2
+    got = angular_accel_nb(
+        vdm.cv,
+        vdm.pv,
+        vdm.J.ravel(),
+        vdm.Jinv.ravel(),
+        1.1,
+        V,
+        a,
+        b,
+        math.sin(a),
+        math.cos(a),
+        p,
+        q,
+        r,
+        0.02,
+        -0.01,
+        0.03,
+    )
+    fm = forces_moments(af, V, a, b, p, q, r, 0.02, -0.01, 0.03, 0.4, 1.1)[0]
+    J = np.asarray(af.inertia)
+    w = np.array([p, q, r])
+    ref = np.linalg.solve(J, np.asarray(fm[3:6]) - np.cross(w, J @ w))
+    assert J[0, 2] != 0
+    np.testing.assert_allclose(got, ref, rtol=1e-12)
+
+
+def test_moment_sigma_is_the_rss_of_the_moment_terms_and_the_damping(vdm):
+    """σ_c of the moment rows: each coefficient perturbed alone by ε, the RSS of the ω̇ changes
+    through J⁻¹'s diagonal equals ε·σ_c; the damping is ∂ω̇_i/∂ω_i of the diagonal terms."""
+    from man_sim.nav.strapdown import angular_accel_nb, moment_sigma_nb
+
+    V, a, b, p, q, r, de, da, dr, rho = 25.0, 0.05, 0.02, 0.1, 0.05, -0.1, -0.03, 0.01, 0.02, 1.1
+    Jd = np.diag(np.diag(vdm.J)).ravel()  # the diagonal inertia the σ is defined through
+    Jdi = np.linalg.inv(np.diag(np.diag(vdm.J))).ravel()
+    out = np.array(moment_sigma_nb(vdm.cv, vdm.pv, Jdi, rho, V, a, b, p, q, r, de, da, dr))
+
+    def wdot(cv, p=p, q=q, r=r):
+        return np.array(
+            angular_accel_nb(
+                cv, vdm.pv, Jd, Jdi, rho, V, a, b, math.sin(a), math.cos(a), p, q, r, de, da, dr
+            )
+        )
+
+    w0, eps, acc = wdot(vdm.cv), 0.1, np.zeros(3)
+    for j in range(14, 30):
+        cv = vdm.cv.copy()
+        cv[j] *= 1 + eps
+        acc += (wdot(cv) - w0) ** 2
+    np.testing.assert_allclose(eps * out[:3], np.sqrt(acc), rtol=1e-10)
+    # damping: the aerodynamic part of ∂ω̇_i/∂ω_i (the gyroscopic term ω × Jω taken out)
+    h = 1e-6
+    for i, cl in enumerate((16, 22, 27)):
+        cv = vdm.cv.copy()
+        cv[cl] = 0.0
+        rates = [p, q, r]
+        up = list(rates)
+        up[i] += h
+        num = (wdot(vdm.cv, *up) - wdot(vdm.cv, *rates))[i] - (wdot(cv, *up) - wdot(cv, *rates))[i]
+        assert abs(num / h) == pytest.approx(out[3 + i], rel=1e-5), i
+
+
 def test_force_sigma_is_the_rss_of_the_coefficient_terms(vdm):
     """σ_c: perturb each coefficient alone by ε and take the RSS of the force changes; the
     force is linear in the coefficients, so this equals ε·σ_c exactly."""
@@ -523,8 +592,16 @@ def test_mean_wind_learned_with_gps_and_held_through_the_outage():
     hpos = {}
     for arch in (aa, aa.with_blocks("wind")):
         for seed in range(3):
-            key = RunKey("racetrack_outage", seed, arch, "tactical", 0.0, "moderate",
-                         aiding="calibrated", truth="nonlinear")  # fmt: skip
+            key = RunKey(
+                "racetrack_outage",
+                seed,
+                arch,
+                "tactical",
+                0.0,
+                "moderate",
+                aiding="calibrated",
+                truth="nonlinear",
+            )
             spec = pl.resolve_run(key, st)
             _, truth, _ = truth_for(key, st)
             log = sensors_for(spec)
@@ -564,3 +641,52 @@ def test_mean_wind_learned_with_gps_and_held_through_the_outage():
     a, b = (np.array(v) for v in hpos.values())
     print("hpos airspeed_altimeter", a.round(1), "with wind", b.round(1))
     assert b.mean() <= max(1.1 * a.mean(), a.mean() + 2 * np.std(b - a, ddof=1) / np.sqrt(3))
+
+
+def test_the_moment_rows_reproduce_jsbsims_angular_acceleration(racetrack_truth, vdm):
+    """A 0 % VDM reproduces JSBSim's moments: the moment rows' measurement (the central
+    difference of the interval-mean rates, :func:`man_sim.nav.man.measurement_matrix`) against
+    the VDM's ω̇ at the truth's t[k-1] (rate taken back by half the difference), over the calm
+    racetrack. The residual is the floor the filter is told
+    (:data:`man_sim.nav.tuning.MOMENT_FLOOR`): within 25 % of it per axis, and far below the
+    signal (roll 1 rad/s² rms)."""
+    from man_sim.nav.man import StrapdownInputs, measurement_matrix
+    from man_sim.nav.strapdown import angular_accel_nb
+    from man_sim.nav.tuning import MOMENT_FLOOR
+
+    tr = racetrack_truth
+    c = tr.col
+    t = c("t")
+    dth = np.c_[c("dthx"), c("dthy"), c("dthz")]
+    dv = np.c_[c("dvx"), c("dvy"), c("dvz")]
+    inp = StrapdownInputs(t, dv, dth, np.zeros((len(t), 4)), c("rho"))
+    z = measurement_matrix(inp, t, dv)[:, L.M_MOMENT : L.M_MOMENT + 3]
+    assert np.isnan(z[:2]).all() and np.isfinite(z[2:]).all()
+    earth = np.c_[c("p"), c("q"), c("r")] - np.c_[c("p_i"), c("q_i"), c("r_i")]
+    res = []
+    for k in range(200, len(t), 3):
+        j = k - 1
+        w = dth[k] / (t[k] - t[k - 1]) - 0.5 * (t[k] - t[k - 1]) * z[k] + earth[j]
+        a = c("alpha")[j]
+        h = angular_accel_nb(
+            vdm.cv,
+            vdm.pv,
+            vdm.J.ravel(),
+            vdm.Jinv.ravel(),
+            c("rho")[j],
+            c("tas")[j],
+            a,
+            c("beta")[j],
+            math.sin(a),
+            math.cos(a),
+            *w,
+            c("de")[j],
+            c("da")[j],
+            c("dr")[j],
+        )
+        res.append(z[k] - np.array(h))
+    rms = np.sqrt(np.mean(np.square(res), axis=0))
+    sig = np.sqrt(np.mean(z[200:] ** 2, axis=0))
+    print("residual rms", rms.round(4), "signal rms", sig.round(3))
+    np.testing.assert_allclose(rms, MOMENT_FLOOR, rtol=0.25, atol=5e-4)
+    assert np.all(rms < 0.2 * sig)

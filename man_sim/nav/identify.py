@@ -329,9 +329,20 @@ def force_residual_sigma(
     surfaces, each axis smoothed by a moving mean of ``window_s``. Measured data only: a user
     who identified the model has this, not its residual against the true aircraft."""
     F = forces_moments_batch(
-        af.coeff_vector(), af.params_vector(), d.V, d.alpha, d.beta, d.p, d.q, d.r,
-        d.de, d.da, d.dr, d.throttle, d.rho,
-    )  # fmt: skip
+        af.coeff_vector(),
+        af.params_vector(),
+        d.V,
+        d.alpha,
+        d.beta,
+        d.p,
+        d.q,
+        d.r,
+        d.de,
+        d.da,
+        d.dr,
+        d.throttle,
+        d.rho,
+    )
     model = F[:, :3].copy()
     model[:, 0] += F[:, 6]
     v = d.f - model / af.mass

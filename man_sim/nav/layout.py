@@ -67,17 +67,19 @@ ROW_KINDS: tuple[tuple[str, int], ...] = (
     ("gps", 6),  # GPS lat, lon, h, vN, vE, vD (while GPS is valid)
     ("pitot", 1),  # pitot airspeed alone (the air-data EKF: no vanes)
     ("beta0", 1),  # synthetic sideslip: beta = 0 as a measurement (PX4 EKF2, ArduPilot EKF3)
+    ("moment", 3),  # differenced gyro rates ω̇~ vs the VDM's J⁻¹(M − ω × Jω)
 )
 #: Row names, in the order of the innovation output.
 MEAS_NAMES: tuple[str, ...] = (
     "fx", "fy", "fz", "tas", "alpha", "beta", "h_baro", "mx", "my", "mz",
     "gps_lat", "gps_lon", "gps_h", "gps_vn", "gps_ve", "gps_vd", "pitot_tas", "beta_synth",
+    "wdot_p", "wdot_q", "wdot_r",
 )
 #: The first row of each kind in the innovation output (cumulative sizes, ROW_KINDS order).
-M_FORCE, M_AIR, M_BARO, M_MAG, M_GPS, M_PITOT, M_BETA0 = (sum(n for _, n in ROW_KINDS[:i]) for i in range(7))
+M_FORCE, M_AIR, M_BARO, M_MAG, M_GPS, M_PITOT, M_BETA0, M_MOMENT = (sum(n for _, n in ROW_KINDS[:i]) for i in range(8))
 M_MAX = len(MEAS_NAMES)
 #: Row-kind flags in the kernel's ``flags`` vector (ROW_KINDS order).
-F_FORCE, F_AIR, F_BARO, F_MAG, F_GPS, F_PITOT, F_BETA0 = range(7)
+F_FORCE, F_AIR, F_BARO, F_MAG, F_GPS, F_PITOT, F_BETA0, F_MOMENT = range(8)
 N_KINDS = len(ROW_KINDS)
 #: The first row and the size of each kind, by flag.
 ROW_START: tuple[int, ...] = tuple(sum(n for _, n in ROW_KINDS[:i]) for i in range(N_KINDS))
@@ -101,12 +103,15 @@ TUNE_NAMES: tuple[str, ...] = (
     "yaw_consider",  # 1: yaw is a Schmidt consider state of the outage updates (see strapdown)
     "r_beta0",  # synthetic sideslip (rad²)
     "model_tau",  # correlation time (s) of the VDM's structural force residual (Gauss-Markov)
+    "r_mom_p", "r_mom_q", "r_mom_r",  # moment rows: differencing noise + floor ((rad/s²)²)
+    "mom_turb_p", "mom_turb_q", "mom_turb_r",  # unknown turbulence rates² ((rad/s)², moment rows)
 )
 N_TUNE = len(TUNE_NAMES)
 (T_R_FX, T_R_FY, T_R_FZ, T_VDM_K, T_R_TAS, T_R_ALPHA, T_R_BETA, T_R_BARO, T_R_MAG, T_R_GPS_LAT, T_R_GPS_LON,
  T_R_GPS_H, T_R_GPS_V, T_ACCEL_SF_Q, T_ACCEL_SF_R, T_ACCEL_SF_TAU, T_WIND_SIGMA2_K, T_FORCE_GATE, T_TURB_X, T_TURB_Y,
  T_TURB_Z, T_WIND_GM_TAU_H, T_WIND_GM_TAU_V, T_WIND_GM_VAR_H, T_WIND_GM_VAR_V, T_YAW_CONSIDER, T_R_BETA0,
- T_MODEL_TAU) = range(N_TUNE)
+ T_MODEL_TAU, T_R_MOM_P, T_R_MOM_Q, T_R_MOM_R, T_MOM_TURB_P, T_MOM_TURB_Q,
+ T_MOM_TURB_R) = range(N_TUNE)
 
 # ---------------------------------------------------------------- thesis formulation
 #: Thesis state (eq. 2.35): the navigation state plus the rate states p, q, r (rad/s).

@@ -166,7 +166,13 @@ def run_strapdown(
         _arr(inputs.rho, N),
         measurement_matrix(inputs, t, dv),
     )
-    model = SD.Model(kernel_array(vdm.cv), kernel_array(vdm.pv), kernel_array(tun.mag_ref))
+    model = SD.Model(
+        kernel_array(vdm.cv),
+        kernel_array(vdm.pv),
+        kernel_array(tun.mag_ref),
+        kernel_array(vdm.J.ravel()),
+        kernel_array(vdm.Jinv.ravel()),
+    )
     cons, t_cons = a.layout().consider_times(t_consider)
     cfg = SD.Config(
         a.layout().slots(),
@@ -204,8 +210,9 @@ def run_strapdown(
 def measurement_matrix(inputs: StrapdownInputs, t: np.ndarray, dv: np.ndarray) -> np.ndarray:
     """The kernel's measurements (N, M_MAX), one column per
     :data:`~man_sim.nav.layout.MEAS_NAMES` row, NaN where the sensor has no sample: the force
-    rows Δv~/dt (from row 1), the air data, the altimeter, the magnetometer, GPS, and the
-    air-data EKF's pitot row and synthetic sideslip (0 at the pitot's samples)."""
+    rows Δv~/dt (from row 1), the air data, the altimeter, the magnetometer, GPS, the
+    air-data EKF's pitot row and synthetic sideslip (0 at the pitot's samples), and the moment
+    rows' differenced gyro rates."""
     N = len(t)
     z = np.full((N, L.M_MAX), np.nan)
     z[1:, L.M_FORCE : L.M_FORCE + 3] = dv[1:] / np.diff(t)[:, None]
@@ -217,6 +224,14 @@ def measurement_matrix(inputs: StrapdownInputs, t: np.ndarray, dv: np.ndarray) -
     z[:, L.M_GPS : L.M_GPS + L.N_GPS] = _arr(inputs.gps, N, (L.N_GPS,))
     z[:, L.M_PITOT] = z[:, L.M_AIR]  # the pitot alone, and β = 0 at its samples
     z[:, L.M_BETA0] = np.where(np.isfinite(z[:, L.M_AIR]), 0.0, np.nan)
+    # the gyros' angular acceleration at t[k-1]: the difference of the interval-mean rates of
+    # steps k-1 and k over the mean of their intervals (from row 2)
+    if N > 2:
+        h = np.diff(t)
+        wbar = _arr(inputs.dth, N, (3,))[1:] / h[:, None]
+        z[2:, L.M_MOMENT : L.M_MOMENT + 3] = (
+            np.diff(wbar, axis=0) / (0.5 * (h[1:] + h[:-1]))[:, None]
+        )
     # <recipe: the measurement column of a new row kind>
     return z
 

@@ -296,7 +296,7 @@ class Architecture:
     @property
     def uses_vdm(self) -> bool:
         """The filter runs the VDM: a thesis filter, or a strapdown one with the force rows."""
-        return self.formulation == "thesis" or self.uses("force")
+        return self.formulation == "thesis" or self.uses("force") or self.uses("moment")
 
     def with_blocks(self, *names: str) -> Architecture:
         """This filter with the estimated blocks ``names`` added (those it lacks), the same name
@@ -388,6 +388,13 @@ ARCHITECTURES: dict[str, Architecture] = {
                "airspeed, synthetic sideslip (β = 0), altimeter, magnetometer, GPS "
                "(PX4 EKF2, ArduPilot EKF3 dead reckoning)", r"\shortstack{Air-data\\EKF}",
                "tab:brown", "-."),
+        _entry("full_moments", "strapdown",
+               _NAV + _BIAS + ("gyro_scale", "wind", "baro_bias", "airspeed_scale"),
+               ("force", "moment", "air", "baro", "mag", "gps"), "Full + moments",
+               "full + the VDM's angular acceleration against the gyros' differenced rates "
+               "(issue 21: the moment derivatives put to use; experimental: it does not earn "
+               "its place in turbulence, docs/ARCHITECTURE.md)",
+               r"\shortstack{Full\\+ moments}", "tab:olive", ":"),
         # <recipe: a new architecture>
     )
 }

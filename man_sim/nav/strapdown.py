@@ -148,6 +148,8 @@ class Model(NamedTuple):
     cv: np.ndarray  #: (30,) coefficient vector, :data:`man_sim.core.airframe.COEFF_NAMES`
     pv: np.ndarray  #: (7,) parameters, :data:`man_sim.core.airframe.PARAMS`
     magref: np.ndarray  #: (3,) unit Earth field, NED
+    J: np.ndarray  #: (9,) inertia (kg m²) about the CG, body axes, row-major
+    Jinv: np.ndarray  #: (9,) its inverse, row-major
 
 
 class Config(NamedTuple):
@@ -190,6 +192,7 @@ WORK_FIELDS: tuple[tuple[str, str], ...] = (
     ("CT", "(ns, 9) C_b^n of each propagated point, row-major"),
     ("RT", "(ns, 3) each point's corrected mean body rate relative to the Earth (rad/s)"),
     ("FP", "(ns, 3) each point's VDM specific force at the interval start (m/s²)"),
+    ("MP", "(ns, 3) each point's VDM angular acceleration at the interval start (rad/s²)"),
     ("DX", "(ns, n) predicted state residuals"),
     ("WDT", "(n, ns) their weighted transpose"),
     ("Hz", "(ns, M_MAX) predicted measurements, packed"),
@@ -216,7 +219,8 @@ structref.define_proxy(Work, WorkType, [f for f, _ in WORK_FIELDS])
 def _work(n, nc):
     ns = 2 * n + 1
     return Work(np.empty((n, n)), np.empty((ns, n)), np.empty((ns, n)), np.empty((ns, 2)),
-                np.empty((ns, 9)), np.empty((ns, 3)), np.empty((ns, 3)), np.empty((ns, n)),
+                np.empty((ns, 9)), np.empty((ns, 3)), np.empty((ns, 3)), np.empty((ns, 3)),
+                np.empty((ns, n)),
                 np.empty((n, ns)), np.empty((ns, L.M_MAX)), np.zeros(L.M_MAX), np.empty(L.M_MAX),
                 np.empty(L.M_MAX), np.empty(L.M_MAX, dtype=np.int64), np.empty(n), np.zeros(3),
                 np.zeros(6), np.zeros(L.N_KINDS, dtype=np.int64), np.zeros(2, dtype=np.int64),
@@ -265,6 +269,48 @@ def force_sigma_nb(cv, pv, rho, V, al, be, sa, ca, p, q, r, de, da, dr):
         x = (1.0, be, ph, rh, da, dr)[j]
         sy += (qs * cv[8 + j] * x) ** 2
     return math.sqrt(sx), math.sqrt(sy), math.sqrt(sz)
+
+
+@njit(**JIT, inline="always")
+def angular_accel_nb(cv, pv, J, Jinv, rho, V, al, be, sa, ca, p, q, r, de, da, dr):
+    """(ṗ, q̇, ṙ) rad/s²: the VDM's angular acceleration, Euler's equation
+    ω̇ = J⁻¹(M − ω × Jω) (Stevens, Lewis & Johnson 2016 eq. 1.7-4; thesis eq. 2.33), M the
+    aerodynamic moment of :func:`~man_sim.nav.vdm.aero_hat_cs_nb` (the thrust acts through the
+    CG), ω = (p, q, r) the body rates relative to the air (rad/s), J and J⁻¹ row-major (9,)."""
+    c2v, b2v = rate_scales_nb(pv, V)
+    _, _, _, ml, mm, mn = aero_hat_cs_nb(cv, pv, 0.5 * rho * V * V, al, be, sa, ca, b2v * p,
+                                         c2v * q, b2v * r, de, da, dr)
+    hx = J[0] * p + J[1] * q + J[2] * r
+    hy = J[3] * p + J[4] * q + J[5] * r
+    hz = J[6] * p + J[7] * q + J[8] * r
+    ex, ey, ez = ml - (q * hz - r * hy), mm - (r * hx - p * hz), mn - (p * hy - q * hx)
+    return (Jinv[0] * ex + Jinv[1] * ey + Jinv[2] * ez, Jinv[3] * ex + Jinv[4] * ey + Jinv[5] * ez,
+            Jinv[6] * ex + Jinv[7] * ey + Jinv[8] * ez)
+
+
+@njit(**JIT)
+def moment_sigma_nb(cv, pv, Jinv, rho, V, al, be, p, q, r, de, da, dr):
+    """Per body axis of ω̇ (rad/s²): σ_c, the error per unit relative coefficient error with
+    independent random signs (the RSS over the 16 moment coefficients of each term's
+    contribution, through J⁻¹'s diagonal), and the damping |∂ω̇_i/∂ω_i| = |J⁻¹_ii q̄ S l_i
+    C_i,damp l_i/(2V)| (C_l,p, C_m,q, C_n,r; l = b, c, b), which carries an unknown turbulence
+    rate into the rows. Returns (σ_p, σ_q, σ_r, d_p, d_q, d_r)."""
+    c2v, b2v = rate_scales_nb(pv, V)
+    qs = 0.5 * rho * V * V * pv[1]
+    qh, ph, rh = c2v * q, b2v * p, b2v * r
+    sl = 0.0
+    sn = 0.0
+    for j in range(6):
+        x = (1.0, be, ph, rh, da, dr)[j]
+        sl += (cv[14 + j] * x) ** 2
+        sn += (cv[24 + j] * x) ** 2
+    sm = 0.0
+    for j in range(4):
+        sm += (cv[20 + j] * (1.0, al, qh, de)[j]) ** 2
+    kb, kc = qs * pv[2] * abs(Jinv[0]), qs * pv[3] * abs(Jinv[4])
+    kn = qs * pv[2] * abs(Jinv[8])
+    return (kb * math.sqrt(sl), kc * math.sqrt(sm), kn * math.sqrt(sn), kb * abs(cv[16]) * b2v,
+            kc * abs(cv[22]) * c2v, kn * abs(cv[27]) * b2v)
 
 
 @njit(**JIT)
@@ -429,6 +475,17 @@ def force_at_start(s, cv, pv, rho, de, da, dr, thr, air, RT, FP):
 
 
 @inlined
+def moment_at_start(s, model, rho, de, da, dr, air, RT, shift, MP):
+    """MP[s]: the VDM's angular acceleration (:func:`angular_accel_nb`) at the prior point, of
+    air data ``air``, with the controls and density of t[k-1] and the point's corrected rate
+    relative to the Earth at t[k-1] (its interval mean RT[s] less ``shift``)."""
+    V, al, be, sa, ca = air
+    MP[s, 0], MP[s, 1], MP[s, 2] = angular_accel_nb(
+        model.cv, model.pv, model.J, model.Jinv, rho, V, al, be, sa, ca, RT[s, 0] - shift[0],
+        RT[s, 1] - shift[1], RT[s, 2] - shift[2], de, da, dr)
+
+
+@inlined
 def ins_point(la, lon, h, vn, ve, vd, sl, cl, q, vx, vy, vz, tx, ty, tz, dt):
     """One INS step of a sigma point (:func:`man_sim.nav.ins.ins_step_core`, Groves 2013 §5.5):
     the branch-free series step (inlined) where it is exact (:func:`man_sim.nav.ins.series_ok`),
@@ -484,7 +541,15 @@ def propagate_points(k, dt, inp, model, cfg, x, w):
     lay = cfg.lay
     iw = lay[L.B_WIND]
     use_force = cfg.flags[L.F_FORCE] != 0
-    Sg, Sf, CT, CSF, RT, FP = w.Sg, w.Sf, w.CT, w.CSF, w.RT, w.FP
+    # the moment rows' ω̇~ is of t[k-1] (a central difference of the interval-mean rates of
+    # steps k-1 and k): the VDM's at the prior point, its rate taken back from the interval mean
+    # to t[k-1] by half the measured difference
+    use_mom = cfg.flags[L.F_MOMENT] != 0 and math.isfinite(inp.z[k, L.M_MOMENT])
+    shift = (0.0, 0.0, 0.0)
+    if use_mom:
+        shift = (0.5 * dt * inp.z[k, L.M_MOMENT], 0.5 * dt * inp.z[k, L.M_MOMENT + 1],
+                 0.5 * dt * inp.z[k, L.M_MOMENT + 2])
+    Sg, Sf, CT, CSF, RT, FP, MP = w.Sg, w.Sf, w.CT, w.CSF, w.RT, w.FP, w.MP
     cv, pv = model.cv, model.pv
     ns, n = Sg.shape
     d0, d1, d2 = inp.dth[k, 0], inp.dth[k, 1], inp.dth[k, 2]
@@ -516,16 +581,24 @@ def propagate_points(k, dt, inp, model, cfg, x, w):
             sl, cl = math.sin(Sg[s, L.LAT]), math.cos(Sg[s, L.LAT])
         cp = quat_to_dcm_nb(q[0], q[1], q[2], q[3])
         rate_vs_earth(s, tx, ty, tz, dt, cp, sl, cl, RT)
-        if use_force:
+        if use_force or use_mom:
             if not static:
                 u, v, ww = air_velocity_nb(cp, gvn, gve, Sg[s, L.VD], gwn, gwe, gwd)
                 air = air_data_nb(u, v, ww)
             else:
                 air = air0
-            if static and RT[s, 0] == RT[0, 0] and RT[s, 1] == RT[0, 1] and RT[s, 2] == RT[0, 2]:
-                FP[s, 0], FP[s, 1], FP[s, 2] = FP[0, 0], FP[0, 1], FP[0, 2]
-            else:
-                force_at_start(s, cv, pv, rho, de, da, dr, thr, air, RT, FP)
+            same = (static and RT[s, 0] == RT[0, 0] and RT[s, 1] == RT[0, 1]
+                    and RT[s, 2] == RT[0, 2])
+            if use_force:
+                if same:
+                    FP[s, 0], FP[s, 1], FP[s, 2] = FP[0, 0], FP[0, 1], FP[0, 2]
+                else:
+                    force_at_start(s, cv, pv, rho, de, da, dr, thr, air, RT, FP)
+            if use_mom:
+                if same:
+                    MP[s, 0], MP[s, 1], MP[s, 2] = MP[0, 0], MP[0, 1], MP[0, 2]
+                else:
+                    moment_at_start(s, model, rho, de, da, dr, air, RT, shift, MP)
             if s == 0:
                 air0 = air
         r = ins_point(Sg[s, L.LAT], Sg[s, L.LON], Sg[s, L.H], gvn, gve, Sg[s, L.VD], sl, cl, q,
@@ -706,7 +779,7 @@ def measure_points(k, inp, model, cfg, w):
     force (last, so that the innovation gate can drop it by shortening m)."""
     lay = cfg.lay
     iw = lay[L.B_WIND]
-    Sf, Hz, CSF, CT, RT, FP, use = w.Sf, w.Hz, w.CSF, w.CT, w.RT, w.FP, w.use
+    Sf, Hz, CSF, CT, RT, FP, MP, use = w.Sf, w.Hz, w.CSF, w.CT, w.RT, w.FP, w.MP, w.use
     cv, pv, magref = model.cv, model.pv, model.magref
     ctrl, rk = inp.ctrl, inp.rho[k]
     de, da, dr, thr = ctrl[k, L.CTRL_DE], ctrl[k, L.CTRL_DA], ctrl[k, L.CTRL_DR], ctrl[k, L.CTRL_THROTTLE]
@@ -741,6 +814,9 @@ def measure_points(k, inp, model, cfg, w):
         if use[L.F_BETA0]:  # synthetic sideslip: the point's β against a measured 0
             Hz[s, j] = be
             j += 1
+        if use[L.F_MOMENT]:  # the prior point's ω̇ (propagate_points)
+            Hz[s, j], Hz[s, j + 1], Hz[s, j + 2] = MP[s, 0], MP[s, 1], MP[s, 2]
+            j += 3
         # <recipe: the h of a new row kind>
         if use[L.F_FORCE]:
             # Δv~/dt is the mean over the interval: the VDM averaged over its two ends (the
@@ -839,6 +915,29 @@ def zr_beta0(m, k, z, tune, w):
     return zr_scalar(m, k, z, L.M_BETA0, tune[L.T_R_BETA0], w)
 
 
+@inner
+def zr_moment(m, k, inp, model, cfg, c, vn, ve, vd, wn, we, wd, w):
+    """The differenced gyro rates ω̇~ of t[k-1]: their noise and the model floor (``r_mom_*``,
+    :func:`man_sim.nav.tuning.derive`), the told VDM error ε²·k·σ_c² and the unknown
+    turbulence rates through the damping (``mom_turb_*`` · d², :func:`moment_sigma_nb` at the
+    central point, with the controls and density of t[k-1])."""
+    tune, ctrl, rk = cfg.tune, inp.ctrl, inp.rho[k - 1]
+    u, v, ww = air_velocity_nb(c, vn, ve, vd, wn, we, wd)
+    V, al, be, _, _ = air_data_nb(u, v, ww)
+    sp, sq, sr, kp, kq, kr = moment_sigma_nb(model.cv, model.pv, model.Jinv, rk, V, al, be,
+                                             w.RT[0, 0], w.RT[0, 1], w.RT[0, 2],
+                                             ctrl[k - 1, L.CTRL_DE], ctrl[k - 1, L.CTRL_DA],
+                                             ctrl[k - 1, L.CTRL_DR])
+    for i in range(3):
+        w.z[m + i] = inp.z[k, L.M_MOMENT + i]
+        w.rows[m + i] = L.M_MOMENT + i
+    vk = tune[L.T_VDM_K]
+    w.Rm[m] = tune[L.T_R_MOM_P] + vk * sp * sp + tune[L.T_MOM_TURB_P] * kp * kp
+    w.Rm[m + 1] = tune[L.T_R_MOM_Q] + vk * sq * sq + tune[L.T_MOM_TURB_Q] * kq * kq
+    w.Rm[m + 2] = tune[L.T_R_MOM_R] + vk * sr * sr + tune[L.T_MOM_TURB_R] * kr * kr
+    return m + 3
+
+
 # <recipe: the zr_<kind> function of a new row kind>
 @inner
 def zr_force(m, k, ef2, inp, model, cfg, c, vn, ve, vd, wn, we, wd, w):
@@ -894,6 +993,8 @@ def measurements(k, ef2, inp, model, cfg, w):
         m = zr_pitot(m, k, z, tune, w)
     if w.use[L.F_BETA0]:
         m = zr_beta0(m, k, z, tune, w)
+    if w.use[L.F_MOMENT]:
+        m = zr_moment(m, k, inp, model, cfg, c, vn, ve, vd, wn, we, wd, w)
     # <recipe: the z and R of a new row kind>
     if w.use[L.F_FORCE]:
         mf = zr_force(m, k, ef2, inp, model, cfg, c, vn, ve, vd, wn, we, wd, w)

@@ -130,6 +130,26 @@ WIND_SIGMA0_GPS = 10.0
 #: (racetrack_outage, calm, tactical, calibrated + nonlinear, 4 seeds; with 5 mm/s 1.1 and
 #: 0.6 m), which broke "a state never hurts" in calm air.
 CALM_WIND_SIGMA = 0.005
+#: Moment rows (rad/s², per body axis): the floor of ω̇~, the central difference of 100 Hz
+#: interval-mean rates, against the VDM's J⁻¹(M − ω × Jω) at t[k-1] — measured on the truth
+#: (ideal IMU, the file's own coefficients, calm air, racetrack_outage, nonlinear truth, seeds
+#: 0 and 1): rms 0.1005, 0.0009, 0.038 of a signal of 0.99, 0.029, 0.27. Roll is the
+#: discretisation of the Aerosonde's fast roll subsidence (τ = J_xx/(|C_l,p| q̄ S b²/2V) ≈ 0.09 s)
+#: through an aileron step.
+MOMENT_FLOOR = (0.10, 0.001, 0.04)
+#: The unknown turbulence rates (p_g, q_g, r_g) the moment rows' VDM does not see, as an
+#: equivalent body rate per m/s of Dryden σ_u (rad/s per m/s), entering through the damping
+#: |∂ω̇/∂ω| (:func:`man_sim.nav.strapdown.moment_sigma_nb`): measured as the residual of the
+#: truth in moderate turbulence (σ_u = 2.13 m/s at 100 m; 1.96, 0.052, 0.67 rad/s² rms, the
+#: calm floor taken out in quadrature) over the Aerosonde's damping at trim (10.8, 0.46,
+#: 6.8 rad/s² per rad/s). The roll figure is MIL-HDBK-1797's σ_p = 1.9 σ_w/√(L_w b) = 0.17 rad/s
+#: (σ_w = 1.54 m/s, L_w = 100 m, b = 2.9 m), 0.081 per σ_u.
+MOMENT_TURB_RATE = (0.085, 0.053, 0.046)
+#: Integral correlation times (s) of the two residuals, measured on the same runs: the calm
+#: floor's and the turbulence's (to the first zero of the autocorrelation). Both are whitened
+#: by their count 2τ/dt (module docstring): at 100 Hz 6, 14, 4 and 49, 24, 20 samples.
+MOMENT_FLOOR_TAU = (0.031, 0.070, 0.021)
+MOMENT_TURB_TAU = (0.24, 0.12, 0.10)
 #: Initial attitude uncertainty with GPS from the start (rad): level, heading (as the EKF).
 ATT_SIGMA0 = (math.radians(1.0), math.radians(3.0))
 #: Initial uncertainty of an exact (truth) start: position m, height m, velocity m/s, attitude
@@ -457,6 +477,13 @@ def derive(arch, grade, sensors, expect: Expectation, dt: float, lat0: float, h0
     t[L.T_R_GPS_V] = gps_vel**2
     t[L.T_R_BETA0] = BETA0_SIGMA**2
     t[L.T_MODEL_TAU] = TAU_MODEL_FORCE
+    if arch.uses("moment"):  # the gyros' angular acceleration (strapdown.zr_moment)
+        for i in range(3):
+            # the gyros' white noise twice differenced (2N²/dt³), and the floor and the
+            # turbulence whitened by their correlation counts 2τ/dt (they are not white)
+            kf, kt = 2.0 * MOMENT_FLOOR_TAU[i] / dt, 2.0 * MOMENT_TURB_TAU[i] / dt
+            t[L.T_R_MOM_P + i] = 2.0 * g.white**2 / dt**3 + MOMENT_FLOOR[i] ** 2 * max(kf, 1.0)
+            t[L.T_MOM_TURB_P + i] = (MOMENT_TURB_RATE[i] * sh_t) ** 2 * max(kt, 1.0)
     # <recipe: the noise of a new row kind>
     ka = 2.0 * TAU_ACCEL_SCALE / dt
     s2 = a.scale_factor**2 + 2.0 * a.misalignment**2
