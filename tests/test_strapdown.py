@@ -282,6 +282,11 @@ def test_derived_tuning_follows_the_error_model():
     )
     wm = fw.layout().block("wind_mean")
     np.testing.assert_allclose(tm.q[wm], 1e-4 * dt)
+    np.testing.assert_allclose(tm.p0[wm], 10.0)  # a steady wind of unknown direction
+    turb_only = Expectation(10.0, 0.0, (2.1, 1.5), (10.5, 4.0))  # turbulence, no steady wind
+    np.testing.assert_allclose(
+        derive(fw, g, SensorConfig(), turb_only, dt, 0.68, 400.0).p0[wm], 0.005
+    )
     assert tw.tune[L.T_WIND_GM_TAU_H] == 0  # no mean block: no Gauss-Markov model
     assert t.tune[L.T_WIND_GM_TAU_H] == 0  # calm air
     tb = derive(base, g, SensorConfig(), wind, dt, 0.68, 400.0)

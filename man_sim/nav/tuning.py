@@ -372,7 +372,10 @@ def derive(arch, grade, sensors, expect: Expectation, dt: float, lat0: float, h0
         q[s] = wind_psd(expect) * dt
     if arch.has("wind_mean"):  # w = m + d: the turbulence's Q comes from its Gauss-Markov model
         s = lay.block("wind_mean")
-        p0[s] = WIND_SIGMA0_GPS if expect.gps_start else max(expect.wind_sigma, 0.5)
+        if expect.wind_sigma <= 0.0:  # told turbulence without a steady wind: its mean is zero
+            p0[s] = CALM_WIND_SIGMA
+        else:
+            p0[s] = WIND_SIGMA0_GPS if expect.gps_start else max(expect.wind_sigma, 0.5)
         q[s] = WIND_Q_FLOOR * dt
         if not expect.gps_start:  # the wind's own σ: the mean's and the turbulence's
             iw = lay.block("wind")
