@@ -392,8 +392,8 @@ ARCHITECTURES: dict[str, Architecture] = {
                _NAV + _BIAS + ("gyro_scale", "wind", "baro_bias", "airspeed_scale"),
                ("force", "moment", "air", "baro", "mag", "gps"), "Full + moments",
                "full + the VDM's angular acceleration against the gyros' differenced rates "
-               "(issue 21: the moment derivatives put to use; experimental: it does not earn "
-               "its place in turbulence, docs/ARCHITECTURE.md)",
+               "(issue 21: the moment derivatives put to use; experimental, measured by the "
+               "``moments`` study)",
                r"\shortstack{Full\\+ moments}", "tab:olive", ":"),
         # <recipe: a new architecture>
     )
