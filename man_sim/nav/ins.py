@@ -320,3 +320,12 @@ def run_ins(x0, t, dv, dth) -> np.ndarray:
     if not (len(t) == len(dv) == len(dth)):
         raise ValueError(f"length mismatch: t {len(t)}, dv {len(dv)}, dth {len(dth)}")
     return _run_ins_kernel(kernel_array(x0, shape=(9,)), t, dv, dth)
+
+
+def gyro_rates(t: np.ndarray, dth: np.ndarray) -> np.ndarray:
+    """The gyro's mean rate over each step, Δθ~/dt (rad/s); row 0 (no interval) takes row 1's."""
+    w = np.zeros_like(dth)
+    if len(t) > 1:
+        w[1:] = dth[1:] / np.diff(t)[:, None]
+        w[0] = w[1]
+    return w

@@ -27,7 +27,7 @@ from man_sim.core.jit import kernel_array
 from man_sim.nav import layout as L
 from man_sim.nav import registry
 from man_sim.nav import strapdown as SD
-from man_sim.nav.ins import ins_step
+from man_sim.nav.ins import gyro_rates, ins_step
 from man_sim.nav.thesis import _h_sigma, man_kernel
 from man_sim.nav.tuning import Tuning, thesis_tuning
 from man_sim.nav.ukf import merwe_weights
@@ -228,7 +228,7 @@ def measurement_matrix(inputs: StrapdownInputs, t: np.ndarray, dv: np.ndarray) -
     # steps k-1 and k over the mean of their intervals (from row 2)
     if N > 2:
         h = np.diff(t)
-        wbar = _arr(inputs.dth, N, (3,))[1:] / h[:, None]
+        wbar = gyro_rates(t, _arr(inputs.dth, N, (3,)))[1:]
         z[2:, L.M_MOMENT : L.M_MOMENT + 3] = (
             np.diff(wbar, axis=0) / (0.5 * (h[1:] + h[:-1]))[:, None]
         )

@@ -14,6 +14,7 @@ import numpy as np
 from man_sim.core import lever
 from man_sim.core import truth as T
 from man_sim.nav import layout as L
+from man_sim.nav.ins import gyro_rates
 
 #: The truth columns of the navigation state, in the navigation layout's order.
 NAV_COLUMNS: tuple[str, ...] = L.NAV_NAMES
@@ -73,15 +74,6 @@ def delayed(t: np.ndarray, values: np.ndarray, delay_s: float) -> np.ndarray:
     for j in range(c.shape[1]):
         out[:, j] = np.interp(t - float(delay_s), t, c[:, j])
     return out
-
-
-def gyro_rates(t: np.ndarray, dth: np.ndarray) -> np.ndarray:
-    """The gyro's mean rate over each step, Δθ~/dt (rad/s); row 0 (no interval) takes row 1's."""
-    w = np.zeros_like(dth)
-    if len(t) > 1:
-        w[1:] = dth[1:] / np.diff(t)[:, None]
-        w[0] = w[1]
-    return w
 
 
 def held(x: np.ndarray) -> np.ndarray:

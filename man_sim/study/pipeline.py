@@ -40,7 +40,7 @@ from man_sim.core.seeds import child
 from man_sim.nav import layout as L
 from man_sim.nav.floor import air_data_floor
 from man_sim.nav.gpsins import GpsInsNoise, gps_inputs
-from man_sim.nav.ins import run_ins
+from man_sim.nav.ins import gyro_rates, run_ins
 from man_sim.nav.man import ManInputs, StrapdownInputs, run_man, run_strapdown
 from man_sim.nav.registry import Architecture
 from man_sim.nav.start import Start, start_state
@@ -276,9 +276,7 @@ def navigate(spec: RunSpec, inp: NavInputs, st: Start) -> NavOut:
         )
     dv = inp.dv[k0:] - st.bias_accel * dtv[:, None]
     dth = inp.dth[k0:] - st.bias_gyro * dtv[:, None]
-    gyro = np.empty_like(dth)
-    gyro[1:] = dth[1:] / dtv[1:, None]
-    gyro[0] = gyro[1] if len(gyro) > 1 else 0.0
+    gyro = gyro_rates(t, dth)
     mi = ManInputs(
         t,
         dv,

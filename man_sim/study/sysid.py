@@ -29,9 +29,10 @@ from man_sim.core.airframe import load_airframe
 from man_sim.core.attitude import euler_to_dcm_batch
 from man_sim.nav import identify as ident
 from man_sim.nav.gpsins import GpsInsNoise, gps_inputs, run_gpsins
+from man_sim.nav.ins import gyro_rates
 from man_sim.sensors.airdata import ISA_L, ISA_R, ISA_T0, isa_pressure
 from man_sim.study import streams
-from man_sim.study.inputs import NavInputs, at_step_ends, gyro_rates, held, nav_inputs
+from man_sim.study.inputs import NavInputs, at_step_ends, held, nav_inputs
 from man_sim.study.keys import RunKey, Settings
 from man_sim.study.runspec import resolve
 
