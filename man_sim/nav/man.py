@@ -142,18 +142,44 @@ def run_strapdown(
     t_consider : time (s) from which the consider blocks are frozen: the GPS outage (−inf:
         from the start, for a filter that never had GPS); the ``ALWAYS_CONSIDER`` blocks of
         :mod:`man_sim.nav.registry` are frozen from the start whatever it is
+
+    The same arithmetic as stepping :class:`man_sim.nav.online.OnlineStrapdown` through the
+    samples: both run :func:`man_sim.nav.strapdown.strapdown_steps` on a :func:`strapdown_setup`.
     """
+    su = strapdown_setup(inputs, arch, airframe, x0, P0, tun, sigma, p9_every, t_consider)
+    X, Pd, P9, INN, code, kf, ngate = SD.strapdown_kernel(su.inp, su.model, su.cfg, su.x0, su.P0)
+    return strapdown_result(su, X, Pd, P9, INN, int(code), int(kf), int(ngate))
+
+
+@dataclass
+class StrapdownSetup:
+    """The strapdown kernel's arguments for one run (:func:`strapdown_setup`): the architecture,
+    the kernel's :class:`~man_sim.nav.strapdown.Inputs`, :class:`~man_sim.nav.strapdown.Model`
+    and :class:`~man_sim.nav.strapdown.Config`, the initial state ``x0`` (n,) and covariance
+    ``P0`` (n, n), NED, and the run's ``meta`` (tuning, sigma-point parameters)."""
+
+    arch: registry.Architecture
+    inp: SD.Inputs
+    model: SD.Model
+    cfg: SD.Config
+    x0: np.ndarray
+    P0: np.ndarray
+    meta: dict
+
+
+def strapdown_setup(inputs, arch, airframe, x0, P0, tun, sigma, p9_every, t_consider):
+    """The kernel's arguments (:class:`StrapdownSetup`) of :func:`run_strapdown`'s parameters, all
+    required here, checked."""
     a = arch if isinstance(arch, registry.Architecture) else registry.get(arch)
-    arch = a.name
     if a.formulation != "strapdown":
-        raise ValueError(f"{arch!r} is a {a.formulation} architecture: use run_man")
+        raise ValueError(f"{a.name!r} is a {a.formulation} architecture: use run_man")
     n = a.n
     t = kernel_array(inputs.t)
     N = len(t)
     P0 = np.asarray(P0, dtype=np.float64)
     P0 = np.diag(P0) if P0.ndim == 1 else P0
     if P0.shape != (n, n) or np.shape(x0) != (n,) or np.shape(tun.q) != (n,):
-        raise ValueError(f"{arch}: x0, P0 and the tuning must have the layout's {n} states")
+        raise ValueError(f"{a.name}: x0, P0 and the tuning must have the layout's {n} states")
     flags = np.array([a.uses(r) for r, _ in L.ROW_KINDS], dtype=np.int64)
     Wm, Wc, lam = merwe_weights(n, *sigma)
     vdm = VDM(airframe)
@@ -188,22 +214,39 @@ def run_strapdown(
         t_cons,
         float(t_consider),
     )
-    X, Pd, P9, INN, code, kf, ngate = SD.strapdown_kernel(
-        inp, model, cfg, kernel_array(x0), kernel_array(P0)
-    )
-    status = _STATUS[int(code)]
-    t_fail = float(t[kf]) if code else math.nan
-    msg = f"{_WHY[int(code)]} at t = {t_fail:.2f} s" if code else ""
     meta = {
         "q": tun.q.tolist(),
         "tune": dict(zip(L.TUNE_NAMES, tun.tune.tolist(), strict=True)),
         "sigma": dict(zip(("alpha", "beta", "kappa"), sigma, strict=True)),
         "p9_every": int(p9_every),
         "derivation": tun.notes,
-        "force_gated": int(ngate),
     }
+    return StrapdownSetup(a, inp, model, cfg, kernel_array(x0), kernel_array(P0), meta)
+
+
+def strapdown_result(
+    su: StrapdownSetup, X, Pd, P9, INN, code: int, k_fail: int, n_gated: int
+) -> ManResult:
+    """The :class:`ManResult` of a strapdown run from the kernel's outputs (rows 0 .. len(X) − 1;
+    ``code`` the kernel's status at step ``k_fail``, ``n_gated`` the gated force samples)."""
+    t = su.inp.t[: len(X)]
+    status = _STATUS[code]
+    t_fail = float(su.inp.t[k_fail]) if code else math.nan
+    msg = f"{_WHY[code]} at t = {t_fail:.2f} s" if code else ""
+    meta = dict(su.meta, force_gated=n_gated)
     return ManResult(
-        t, X, Pd, INN, status, msg, arch, t_fail, meta, P9, a.layout().labels, L.MEAS_NAMES
+        t,
+        X,
+        Pd,
+        INN,
+        status,
+        msg,
+        su.arch.name,
+        t_fail,
+        meta,
+        P9,
+        su.arch.layout().labels,
+        L.MEAS_NAMES,
     )
 
 

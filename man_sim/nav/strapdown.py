@@ -1108,22 +1108,12 @@ def _rotated_pair_variances(P, x, a, sgn):
 # =============================================================================================
 
 
-# fmt: off
 @njit(**JIT)
-def strapdown_kernel(inp, model, cfg, x0, P0):
-    """The whole strapdown MAN run (module docstring): ``inp`` :class:`Inputs`, ``model``
-    :class:`Model`, ``cfg`` :class:`Config`, ``x0`` (n,) and ``P0`` (n, n) in NED.
-
-    Returns (X, Pd, P9, INN, code, k_fail, n_gated): the state (N, n), its variances (N, n), the
-    navigation block of P every ``cfg.dec`` steps, the innovations (N, M_MAX) by
-    :data:`~man_sim.nav.layout.MEAS_NAMES`; ``code`` :data:`OK`, :data:`BAD_P`,
-    :data:`BAD_S` or :data:`NON_FINITE` at step ``k_fail``; ``n_gated`` the force samples the
-    innovation gate left out. Each step: :func:`model_error_decay`, sigma points, :func:`propagate_points`,
-    :func:`accel_scale_q`, :func:`wind_pull`, the predict (:func:`~man_sim.nav.ukf.
-    predict_static_nb`), :func:`rows_this_step`, :func:`measure_points`, :func:`measurements`,
-    the update between :func:`freeze` and :func:`restore`, :func:`write_outputs`."""
-    t = inp.t
-    N = t.shape[0]
+def strapdown_start(cfg, x0, P0, N):
+    """The run's state before step 1: ``x0`` (n,) and ``P0`` (n, n) in NED turned into the heading
+    frame the filter carries (module docstring), the work arrays (:class:`Work`) and the outputs
+    for ``N`` steps with row 0 written. Returns (x, P, w, X, Pd, P9, INN): the state and its
+    covariance (heading frame) and the outputs of :func:`strapdown_kernel`."""
     n = x0.shape[0]
     iw = cfg.lay[L.B_WIND]
     X = np.full((N, n), np.nan)
@@ -1147,11 +1137,27 @@ def strapdown_kernel(inp, model, cfg, x0, P0):
     w = _work(n, cfg.cons.shape[0])
     for i in range(n):
         w.Qk[i] = cfg.qd[i]
-    for k in range(1, N):
+    return x, P, w, X, Pd, P9, INN
+
+
+# fmt: off
+@njit(**JIT)
+def strapdown_steps(k0, k1, inp, model, cfg, x, P, w, X, Pd, P9, INN):
+    """Steps k0 .. k1 − 1 of the run, in place on the state ``x``, ``P`` (heading frame), the work
+    arrays ``w`` and the outputs (:func:`strapdown_start`). Step k reads ``inp`` at rows k − 1 and
+    k only, so a caller may fill the rows as the samples arrive (:mod:`man_sim.nav.online`).
+    Returns (code, k): :data:`OK` and k1, or the failure code and its step.
+
+    Each step: :func:`model_error_decay`, sigma points, :func:`propagate_points`,
+    :func:`accel_scale_q`, :func:`wind_pull`, the predict (:func:`~man_sim.nav.ukf.
+    predict_static_nb`), :func:`rows_this_step`, :func:`measure_points`, :func:`measurements`,
+    the update between :func:`freeze` and :func:`restore`, :func:`write_outputs`."""
+    t = inp.t
+    for k in range(k0, k1):
         dt = t[k] - t[k - 1]
         model_error_decay(dt, cfg, x, P)
         if not sigma_points_lapack_nb(x, P, cfg.lam, w.U, w.Sg):
-            return X, Pd, P9, INN, BAD_P, k, w.stat[ST_N_GATED]
+            return BAD_P, k
         propagate_points(k, dt, inp, model, cfg, x, w)
         ef2 = accel_scale_q(k, dt, inp, cfg, w)
         wind_pull(dt, cfg, w)
@@ -1164,11 +1170,35 @@ def strapdown_kernel(inp, model, cfg, x0, P0):
         nf = freeze(k, inp, cfg, x, P, w)
         if m > 0 and not ukf_update_blas_nb(x, P, w.WDT, w.Hz, m, w.z, w.Rm, cfg.wm, cfg.wc,
                                             w.innov):
-            return X, Pd, P9, INN, BAD_S, k, w.stat[ST_N_GATED]
+            return BAD_S, k
         restore(nf, x, P, w)
         x[L.YAW] = wrap_pi_exact_nb(x[L.YAW])
         if not all_finite(x, P):
-            return X, Pd, P9, INN, NON_FINITE, k, w.stat[ST_N_GATED]
+            return NON_FINITE, k
         write_outputs(k, m, cfg, x, P, w, X, Pd, P9, INN)
-    return X, Pd, P9, INN, OK, N, w.stat[ST_N_GATED]
+    return OK, k1
 # fmt: on
+
+
+@njit(**JIT)
+def n_gated(w):
+    """The force samples the innovation gate has left out so far (:class:`Work`'s counter, which
+    Python cannot read from the structref itself)."""
+    return w.stat[ST_N_GATED]
+
+
+@njit(**JIT)
+def strapdown_kernel(inp, model, cfg, x0, P0):
+    """The whole strapdown MAN run (module docstring): ``inp`` :class:`Inputs`, ``model``
+    :class:`Model`, ``cfg`` :class:`Config`, ``x0`` (n,) and ``P0`` (n, n) in NED.
+    :func:`strapdown_start`, then :func:`strapdown_steps` over steps 1 .. N − 1.
+
+    Returns (X, Pd, P9, INN, code, k_fail, n_gated): the state (N, n), its variances (N, n), the
+    navigation block of P every ``cfg.dec`` steps, the innovations (N, M_MAX) by
+    :data:`~man_sim.nav.layout.MEAS_NAMES`; ``code`` :data:`OK`, :data:`BAD_P`,
+    :data:`BAD_S` or :data:`NON_FINITE` at step ``k_fail``; ``n_gated`` the force samples the
+    innovation gate left out."""
+    N = inp.t.shape[0]
+    x, P, w, X, Pd, P9, INN = strapdown_start(cfg, x0, P0, N)
+    code, k = strapdown_steps(1, N, inp, model, cfg, x, P, w, X, Pd, P9, INN)
+    return X, Pd, P9, INN, code, k, w.stat[ST_N_GATED]

@@ -42,6 +42,7 @@ from man_sim.nav.floor import air_data_floor
 from man_sim.nav.gpsins import GpsInsNoise, gps_inputs
 from man_sim.nav.ins import gyro_rates, run_ins
 from man_sim.nav.man import ManInputs, StrapdownInputs, run_man, run_strapdown
+from man_sim.nav.online import OnlineStrapdown, sample_at
 from man_sim.nav.registry import Architecture
 from man_sim.nav.start import Start, start_state
 from man_sim.nav.tuning import Tuning, carried, derive, thesis_tuning
@@ -329,6 +330,22 @@ class StrapdownProblem:
             self.x0,
             self.P0,
             self.tuning,
+            self.sigma,
+            t_consider=self.t_consider,
+        )
+
+    def online(self) -> OnlineStrapdown:
+        """The same run as :meth:`run`, to be stepped a sample at a time: fed
+        ``sample_at(self.inputs, k)`` for k = 1, 2, … it gives :meth:`run`'s rows bit for bit
+        (:mod:`man_sim.nav.online`)."""
+        return OnlineStrapdown(
+            self.arch,
+            self.airframe,
+            self.x0,
+            self.P0,
+            self.tuning,
+            sample_at(self.inputs, 0),
+            len(self.inputs.t),
             self.sigma,
             t_consider=self.t_consider,
         )

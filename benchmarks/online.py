@@ -1,0 +1,64 @@
+"""µs per step of the online strapdown filter (:mod:`man_sim.nav.online`) against the batch run
+of the same samples, in the same process, best of N: the cost of stepping the filter from
+Python, one sample at a time (issue 22's loop).
+
+    python benchmarks/online.py [--arch ARCH] [--steps K] [--repeat N] [--grade GRADE]
+
+The workload is ``racetrack_outage`` in the default world (calibrated + nonlinear, moderate
+wind). The batch figure is the whole run's µs/step; the online one steps the first K samples
+(:func:`man_sim.nav.online.sample_at` each) and checks them against the batch run bit for bit.
+The machine is shared and its speed drifts up to 2×: read the ratio.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import numpy as np
+
+from man_sim.nav.online import sample_at
+from man_sim.study import pipeline as pl
+from man_sim.study.inputs import nav_inputs
+from man_sim.study.keys import RunKey, Settings
+from man_sim.study.runspec import resolve
+
+
+def main(arch: str = "full", steps: int = 3000, repeat: int = 3, grade: str = "industrial"):
+    st = Settings()
+    key = RunKey(
+        "racetrack_outage", 0, arch, grade, 0.0, "moderate", aiding="calibrated", truth="nonlinear"
+    )
+    spec = resolve(key, st)
+    _, truth, _ = pl.truth_for(key, st)
+    log = pl.sensors_for(spec)
+    inp = nav_inputs(truth, log, spec.control_delay_s, spec.sensors_told)
+    prob = pl.strapdown_problem(spec, inp, pl.start_for(spec, inp, log))
+    si = prob.inputs
+    res = prob.run()  # compile / load the numba caches
+    batch, online = np.inf, np.inf
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        res = prob.run()
+        batch = min(batch, (time.perf_counter() - t0) / (len(si.t) - 1))
+        f = prob.online()
+        t0 = time.perf_counter()
+        for k in range(1, steps):
+            f.step(sample_at(si, k))
+        online = min(online, (time.perf_counter() - t0) / (steps - 1))
+        assert np.array_equal(f.result().x, res.x[:steps], equal_nan=True)
+    print(f"racetrack_outage, {arch}, {grade} IMU, default world; best of {repeat}, same process")
+    print(f"  batch  {batch * 1e6:8.1f} us/step ({len(si.t) - 1} steps)")
+    print(f"  online {online * 1e6:8.1f} us/step ({steps - 1} steps, bit for bit the batch run's)")
+    print(f"  online / batch: {online / batch:.1f}x")
+    return {"batch_us": batch * 1e6, "online_us": online * 1e6, "ratio": online / batch}
+
+
+if __name__ == "__main__":
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--arch", default="full")
+    ap.add_argument("--steps", type=int, default=3000)
+    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--grade", default="industrial")
+    a = ap.parse_args()
+    main(a.arch, a.steps, a.repeat, a.grade)
