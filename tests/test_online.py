@@ -9,6 +9,7 @@ import dataclasses
 import numpy as np
 import pytest
 
+from man_sim.nav import layout as L
 from man_sim.nav import registry
 from man_sim.nav.online import OnlineStrapdown, sample_at
 from man_sim.study import pipeline as pl
@@ -17,10 +18,12 @@ from tests.conftest import strapdown_setup
 
 #: Steps stepped online: 70 s at 100 Hz, across the GPS loss of racetrack_outage at 60 s.
 STEPS = 7000
+#: The sorties flown 75 s: the batch run is the whole of it.
+SHORT = Settings(duration_s=75.0)
 
 
 def _online_against_batch(key: RunKey, steps: int = STEPS):
-    spec, _, inp, start = strapdown_setup(key, Settings())
+    spec, _, inp, start = strapdown_setup(key, SHORT)
     prob = pl.strapdown_problem(spec, inp, start)
     batch = prob.run()
     si = prob.inputs
@@ -53,17 +56,6 @@ def test_online_equals_batch_bit_for_bit(arch, grade):
     assert np.array_equal(est.x, batch.x[n - 1]) and np.array_equal(est.p_diag, batch.P_diag[n - 1])
 
 
-@pytest.mark.slow
-@pytest.mark.parametrize("grade", ["industrial", "tactical"])
-@pytest.mark.parametrize("scenario", ["racetrack_outage", "figure8"])
-def test_every_strapdown_architecture_online_equals_batch(scenario, grade):
-    """Every strapdown architecture of the registry, two sorties, two grades, 10 % VDM error."""
-    for arch in registry.names("strapdown"):
-        key = RunKey(scenario, 1, arch, grade, 0.1, "moderate", aiding="calibrated")
-        batch, online, _, n = _online_against_batch(key, steps=2500)
-        _assert_same(batch, online, n)
-
-
 def test_online_steps_refuse_bad_samples():
     """A sample out of time order, and a step past the capacity, are errors naming the step."""
     key = RunKey("racetrack_outage", 0, "baseline", "industrial", 0.0, "calm")
@@ -89,3 +81,61 @@ def test_online_steps_refuse_bad_samples():
     )
     est = g.step(dataclasses.replace(sample_at(si, 1), tas=None, alpha=None, beta=None, h=None))
     assert est.status == "ok" and np.isfinite(est.x).all()
+
+
+def _online_against_navigate(key: RunKey, steps: int, settings: Settings | None = None):
+    """The run's filter online (:func:`man_sim.study.pipeline.online_for`) against
+    :func:`man_sim.study.pipeline.navigate`, from the outage step (what the run row reduces)."""
+    spec, _, inp, start = strapdown_setup(key, settings or Settings())
+    batch = pl.navigate(spec, inp, start)
+    f, first = pl.online_for(spec, inp, start)
+    si = pl.strapdown_inputs(spec, inp, start)
+    k0 = start.k0
+    ks, est = [], []
+    for k in range(first + 1, min(k0 + steps, len(si.t))):
+        e = f.step(sample_at(si, k))
+        assert e.status == "ok", e.message
+        if k >= k0:  # navigate's row k − k0 (its row 0 is step k0)
+            ks.append(k - k0)
+            est.append(e)
+    n = len(est)
+    x = np.array([e.x[: L.NAV] for e in est])
+    assert np.array_equal(x, batch.est[ks]), (
+        key.architecture.name,
+        np.nanmax(np.abs(x - batch.est[ks])),
+    )
+    if batch.p_diag is not None:
+        p = np.array([e.p_diag for e in est])
+        assert np.array_equal(p, batch.p_diag[ks]), key.architecture.name
+    return n
+
+
+@pytest.mark.parametrize("arch", ["ins", "thesis_baseline", "thesis_airspeed_altimeter"])
+def test_ins_and_the_thesis_formulation_online_equal_their_batch_runs(arch):
+    """INS alone and the thesis UKF, stepped from the GPS/INS solution at the outage, give
+    the rows the sweep reduces, bit for bit (calibrated + nonlinear, moderate wind)."""
+    key = RunKey(
+        "racetrack_outage",
+        0,
+        arch,
+        "industrial",
+        0.1,
+        "moderate",
+        aiding="calibrated",
+        truth="nonlinear",
+    )
+    assert _online_against_navigate(key, 1500, SHORT) > 1000
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("grade", ["industrial", "tactical"])
+@pytest.mark.parametrize("scenario", ["racetrack_outage", "figure8"])
+def test_every_architecture_online_equals_its_batch_run(scenario, grade):
+    """Every registry architecture but the air-data floor (no filter), INS alone included,
+    through :func:`man_sim.study.pipeline.online_for`, two sorties (with a GPS phase, and
+    GPS-denied from t = 0), two grades, light wind: the whole run (75 s), bit for bit."""
+    for arch in registry.names():
+        if arch == "floor":
+            continue
+        key = RunKey(scenario, 2, arch, grade, 0.0, "light", aiding="calibrated")
+        assert _online_against_navigate(key, 10**6, SHORT) > 1000, arch

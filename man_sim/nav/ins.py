@@ -291,18 +291,26 @@ def ins_step_batch(X, dv, dth, dt) -> np.ndarray:
 
 # fmt: off
 @njit(cache=True, error_model="numpy")
-def _run_ins_kernel(x0, t, dv, dth):
-    n = t.shape[0]
-    out = np.empty((n, 9))
-    for i in range(9):
-        out[0, i] = x0[i]
-    for k in range(1, n):
+def ins_steps(k0, k1, t, dv, dth, out):
+    """INS steps k0 .. k1 − 1 in place on ``out`` (N, 9): row k from row k − 1 and the
+    increments of row k (:func:`ins_step_scalar`). The batch run (:func:`run_ins`) and the
+    online one (:class:`man_sim.nav.online.OnlineIns`) both run it."""
+    for k in range(k0, k1):
         r = ins_step_scalar(out[k - 1, 0], out[k - 1, 1], out[k - 1, 2], out[k - 1, 3],
                             out[k - 1, 4], out[k - 1, 5], out[k - 1, 6], out[k - 1, 7],
                             out[k - 1, 8], dv[k, 0], dv[k, 1], dv[k, 2],
                             dth[k, 0], dth[k, 1], dth[k, 2], t[k] - t[k - 1])
         for i in range(9):
             out[k, i] = r[i]
+
+
+@njit(cache=True, error_model="numpy")
+def _run_ins_kernel(x0, t, dv, dth):
+    n = t.shape[0]
+    out = np.empty((n, 9))
+    for i in range(9):
+        out[0, i] = x0[i]
+    ins_steps(1, n, t, dv, dth, out)
     return out
 # fmt: on
 

@@ -318,6 +318,29 @@ def run_man(
 
     Returns a :class:`ManResult`; a divergence returns status ``diverged`` with the time.
     """
+    su = man_setup(inputs, arch, airframe, x0, P0, q, r, tune, alpha, beta, kappa, wind)
+    X, Pd, INN, code, kf = man_kernel(*su.arrays, su.x0, su.P0, *su.params)
+    return man_result(su, X, Pd, INN, int(code), int(kf))
+
+
+@dataclass
+class ManSetup:
+    """The thesis kernel's arguments for one run (:func:`man_setup`): ``arrays`` the inputs
+    (t, dv, gyro, controls, ρ, tas, α, β, h), ``x0`` (12,), ``P0`` (12, 12) and ``params`` the
+    rest in :func:`~man_sim.nav.thesis.man_kernel`'s order (Q, R, the rows used, the wind, the
+    VDM, the sigma-point weights); ``meta`` the run's tuning."""
+
+    arch: str
+    arrays: tuple
+    x0: np.ndarray
+    P0: np.ndarray
+    params: tuple
+    meta: dict
+
+
+def man_setup(inputs, arch, airframe, x0, P0, q, r, tune, alpha, beta, kappa, wind) -> ManSetup:
+    """The kernel's arguments (:class:`ManSetup`) of :func:`run_man`'s parameters, all required
+    here, checked."""
     if arch not in ARCHS:
         hint = (
             " (a strapdown architecture: use run_strapdown)"
@@ -330,15 +353,16 @@ def run_man(
     use_air, use_alt = ARCHS[arch]
     t = kernel_array(inputs.t)
     n = len(t)
-    dt0 = float(np.median(np.diff(t))) if n > 1 else 0.01
-    q0, r0 = thesis_tuning(tune, dt0)
-    Qd = kernel_array(q0 if q is None else q, shape=(12,))
-    Rd = kernel_array(r0 if r is None else r, shape=(13,))
+    if q is None or r is None:  # the preset at the run's median step
+        q0, r0 = thesis_tuning(tune, float(np.median(np.diff(t))) if n > 1 else 0.01)
+        q, r = (q0 if q is None else q), (r0 if r is None else r)
+    Qd = kernel_array(q, shape=(12,))
+    Rd = kernel_array(r, shape=(13,))
     P0 = np.asarray(P0, dtype=np.float64)
     P0 = np.diag(P0) if P0.ndim == 1 else P0
     vdm = VDM(airframe)
     Wm, Wc, lam = merwe_weights(12, alpha, beta, kappa)
-    X, Pd, INN, code, kf = man_kernel(
+    arrays = (
         t,
         _arr(inputs.dv, n).reshape(n, 3),
         _arr(inputs.gyro, n).reshape(n, 3),
@@ -348,8 +372,8 @@ def run_man(
         _arr(inputs.alpha, n),
         _arr(inputs.beta, n),
         _arr(inputs.h, n),
-        kernel_array(x0, shape=(12,)),
-        kernel_array(P0),
+    )
+    params = (
         Qd,
         Rd,
         use_air,
@@ -363,25 +387,22 @@ def run_man(
         Wc,
         lam,
     )
-    status = _STATUS[int(code)]
-    t_fail = float(t[kf]) if code else math.nan
-    msg = f"{_WHY[int(code)]} at t = {t_fail:.2f} s" if code else ""
-    return ManResult(
-        t,
-        X,
-        Pd,
-        INN,
-        status,
-        msg,
-        arch,
-        t_fail,
-        {
-            "q": Qd.tolist(),
-            "r": Rd.tolist(),
-            "tune": tune,
-            "sigma": {"alpha": alpha, "beta": beta, "kappa": kappa},
-        },
-    )
+    meta = {
+        "q": Qd.tolist(),
+        "r": Rd.tolist(),
+        "tune": tune,
+        "sigma": {"alpha": alpha, "beta": beta, "kappa": kappa},
+    }
+    return ManSetup(arch, arrays, kernel_array(x0, shape=(12,)), kernel_array(P0), params, meta)
+
+
+def man_result(su: ManSetup, X, Pd, INN, code: int, k_fail: int) -> ManResult:
+    """The :class:`ManResult` of a thesis run from the kernel's outputs (rows 0 .. len(X) − 1)."""
+    t = su.arrays[0][: len(X)]
+    status = _STATUS[code]
+    t_fail = float(su.arrays[0][k_fail]) if code else math.nan
+    msg = f"{_WHY[code]} at t = {t_fail:.2f} s" if code else ""
+    return ManResult(t, X, Pd, INN, status, msg, su.arch, t_fail, dict(su.meta))
 
 
 def filterpy_reference(

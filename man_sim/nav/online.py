@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import NamedTuple
+from typing import NamedTuple, Protocol
 
 import numpy as np
 
@@ -31,13 +31,18 @@ from man_sim.core.airframe import Airframe
 from man_sim.nav import layout as L
 from man_sim.nav import registry
 from man_sim.nav import strapdown as SD
+from man_sim.nav.ins import ins_steps
 from man_sim.nav.man import (
+    ManInputs,
     ManResult,
     StrapdownInputs,
+    man_result,
+    man_setup,
     measurement_matrix,
     strapdown_result,
     strapdown_setup,
 )
+from man_sim.nav.thesis import man_steps
 from man_sim.nav.tuning import Tuning
 
 #: The per-step fields of :class:`Sample` that are vectors, with their length.
@@ -70,14 +75,26 @@ class Sample:
 
 class Estimate(NamedTuple):
     """The filter after one step: ``t`` s, ``x`` (n,) the state (the architecture's
-    :attr:`~man_sim.nav.registry.Layout.labels`, velocity and wind NED), ``p_diag`` (n,) its
-    variances, ``status`` ``ok``/``diverged`` and the ``message`` of a divergence."""
+    :attr:`~man_sim.nav.registry.Layout.labels`, velocity and wind NED; the first nine are
+    always :data:`~man_sim.nav.layout.NAV_NAMES`), ``p_diag`` (n,) its variances (``None`` for
+    INS alone), ``status`` ``ok``/``diverged`` and the ``message`` of a divergence."""
 
     t: float
     x: np.ndarray
-    p_diag: np.ndarray
+    p_diag: np.ndarray | None
     status: str
     message: str
+
+
+class OnlineFilter(Protocol):
+    """What every online filter offers (:class:`OnlineStrapdown`, :class:`OnlineThesis`,
+    :class:`OnlineIns`): :meth:`step` fuses the next :class:`Sample` and returns the
+    :class:`Estimate` at its time; :attr:`k` is the last step taken (0: the initial state)."""
+
+    @property
+    def k(self) -> int: ...
+
+    def step(self, s: Sample) -> Estimate: ...
 
 
 def sample_at(inputs: StrapdownInputs, k: int) -> Sample:
@@ -118,9 +135,7 @@ class OnlineStrapdown:
         p9_every: int = 10,
         t_consider: float = -math.inf,
     ):
-        if capacity < 2:
-            raise ValueError(f"capacity {capacity}: an online run needs room for 2 steps or more")
-        N = int(capacity)
+        N = _capacity(capacity)
         self._raw = StrapdownInputs(
             np.full(N, np.nan),
             np.zeros((N, 3)),
@@ -139,7 +154,7 @@ class OnlineStrapdown:
             su.cfg, su.x0, su.P0, N
         )
         self._k = 0
-        self._code, self._k_fail = SD.OK, 0
+        self._code, self._k_fail = 0, 0
 
     # -------------------------------------------------------------------------------- steps
 
@@ -150,15 +165,8 @@ class OnlineStrapdown:
 
     def step(self, s: Sample) -> Estimate:
         """Fuse the sample of the next step and return the estimate at ``s.t``."""
-        if self._code != SD.OK:
-            raise RuntimeError(f"the filter diverged at step {self._k_fail}: no further steps")
-        k = self._k + 1
-        if k >= len(self._raw.t):
-            raise ValueError(f"step {k}: past the run's capacity of {len(self._raw.t)} steps")
-        if not s.t > self._raw.t[k - 1]:
-            raise ValueError(
-                f"sample time {s.t} s is not after the last one, {self._raw.t[k - 1]} s"
-            )
+        k = _next(self, self._raw.t)
+        _dt(self._raw.t[k - 1], s)
         self._write(k, s)
         self._measure(k)
         su = self._su
@@ -176,11 +184,7 @@ class OnlineStrapdown:
             self._P9,
             self._INN,
         )
-        self._k = k
-        if code != SD.OK:
-            self._code, self._k_fail = int(code), int(kf)
-        res_status, msg = ("ok", "") if code == SD.OK else self._why()
-        return Estimate(float(s.t), self._X[k].copy(), self._Pd[k].copy(), res_status, msg)
+        return _stepped(self, k, s, int(code), int(kf), self._X, self._Pd)
 
     def result(self) -> ManResult:
         """The run so far, steps 0 .. :attr:`k`, as :func:`~man_sim.nav.man.run_strapdown`
@@ -199,10 +203,6 @@ class OnlineStrapdown:
         )
 
     # -------------------------------------------------------------------------------- inputs
-
-    def _why(self) -> tuple[str, str]:
-        r = self.result()
-        return r.status, r.message
 
     def _write(self, k: int, s: Sample) -> None:
         """Row ``k`` of the raw inputs (and, after the setup, of the kernel's own arrays)."""
@@ -235,3 +235,179 @@ class OnlineStrapdown:
             )
         )
         self._su.inp.z[k] = measurement_matrix(win, win.t, win.dv)[-1]
+
+
+def _dt(t_prev: float, s: Sample) -> float:
+    if not s.t > t_prev:
+        raise ValueError(f"sample time {s.t} s is not after the last one, {t_prev} s")
+    return s.t - t_prev
+
+
+class OnlineThesis:
+    """A thesis-formulation architecture (thesis §2.4.3, :func:`~man_sim.nav.man.run_man`)
+    stepped sample by sample, from the GPS/INS solution at the outage.
+
+    ``x0`` (12,), ``P0`` and ``q``, ``r`` (12,)/(13,) per-step variances, ``tune``, ``alpha``,
+    ``beta``, ``kappa``, ``wind`` are :func:`~man_sim.nav.man.run_man`'s (``q`` and ``r`` are
+    required: a batch run derives them from the run's median step, which an online run cannot
+    know). The filter takes the IMU as the GPS/INS EKF left it: each sample's increments less
+    ``bias_accel``·dt and ``bias_gyro``·dt, the gyro as the interval-mean rate (Δθ − b_g dt)/dt,
+    as :func:`man_sim.study.pipeline.navigate` does for the batch run."""
+
+    def __init__(
+        self,
+        arch: str,
+        airframe: Airframe,
+        x0,
+        P0,
+        first: Sample,
+        capacity: int,
+        q,
+        r,
+        tune: str = "man-sim",
+        alpha: float = 1e-3,
+        beta: float = 2.0,
+        kappa: float = 0.0,
+        wind=(0.0, 0.0, 0.0),
+        bias_accel=(0.0, 0.0, 0.0),
+        bias_gyro=(0.0, 0.0, 0.0),
+    ):
+        N = _capacity(capacity)
+        raw = ManInputs(
+            np.full(N, np.nan),
+            np.zeros((N, 3)),
+            np.zeros((N, 3)),
+            np.zeros((N, 4)),
+            np.full(N, np.nan),
+            *(np.full(N, np.nan) for _ in range(4)),
+        )
+        self._su = man_setup(raw, arch, airframe, x0, P0, q, r, tune, alpha, beta, kappa, wind)
+        self._ba = np.asarray(bias_accel, dtype=np.float64)
+        self._bg = np.asarray(bias_gyro, dtype=np.float64)
+        self._write(0, first, 0.0)
+        n = len(self._su.x0)
+        self._X = np.full((N, n), np.nan)
+        self._Pd = np.full((N, n), np.nan)
+        self._INN = np.full((N, len(self._su.params[1])), np.nan)
+        self._x, self._P = self._su.x0.copy(), self._su.P0.copy()
+        self._X[0], self._Pd[0] = self._x, np.diag(self._P)
+        self._k, self._code, self._k_fail = 0, 0, 0
+
+    @property
+    def k(self) -> int:
+        """The last step taken (0: none yet, the initial state)."""
+        return self._k
+
+    def step(self, s: Sample) -> Estimate:
+        """Fuse the sample of the next step and return the estimate at ``s.t``."""
+        k = _next(self, self._su.arrays[0])
+        dt = _dt(self._su.arrays[0][k - 1], s)
+        self._write(k, s, dt)
+        code, kf = man_steps(
+            k,
+            k + 1,
+            *self._su.arrays,
+            *self._su.params,
+            self._x,
+            self._P,
+            self._X,
+            self._Pd,
+            self._INN,
+        )
+        return _stepped(self, k, s, int(code), int(kf), self._X, self._Pd)
+
+    def result(self) -> ManResult:
+        """The run so far, steps 0 .. :attr:`k`, as :func:`~man_sim.nav.man.run_man` returns it
+        for these samples."""
+        n = self._k + 1
+        return man_result(
+            self._su, self._X[:n], self._Pd[:n], self._INN[:n], self._code, self._k_fail
+        )
+
+    def _write(self, k: int, s: Sample, dt: float) -> None:
+        t, dv, gyro, ctrl, rho, tas, alpha, beta, h = self._su.arrays
+        t[k] = s.t
+        dv[k] = np.asarray(s.dv) - self._ba * dt
+        if k > 0:  # the interval-mean rate of the bias-corrected increments; row 0 has none
+            gyro[k] = (np.asarray(s.dth) - self._bg * dt) / dt
+        ctrl[k] = s.controls
+        rho[k] = s.rho
+        for a, v in ((tas, s.tas), (alpha, s.alpha), (beta, s.beta), (h, s.h)):
+            a[k] = np.nan if v is None else v
+
+
+class OnlineIns:
+    """INS alone (:func:`~man_sim.nav.ins.run_ins`) stepped sample by sample from ``x9`` (9,),
+    the increments less ``bias_accel``·dt and ``bias_gyro``·dt (the GPS/INS EKF's estimates)."""
+
+    def __init__(
+        self,
+        x9,
+        first: Sample,
+        capacity: int,
+        bias_accel=(0.0, 0.0, 0.0),
+        bias_gyro=(0.0, 0.0, 0.0),
+    ):
+        N = _capacity(capacity)
+        self._t = np.full(N, np.nan)
+        self._dv = np.zeros((N, 3))
+        self._dth = np.zeros((N, 3))
+        self._X = np.full((N, L.NAV), np.nan)
+        self._ba = np.asarray(bias_accel, dtype=np.float64)
+        self._bg = np.asarray(bias_gyro, dtype=np.float64)
+        self._t[0] = first.t
+        self._X[0] = np.asarray(x9, dtype=np.float64)
+        self._k, self._code, self._k_fail = 0, 0, 0
+
+    @property
+    def k(self) -> int:
+        """The last step taken (0: none yet, the initial state)."""
+        return self._k
+
+    def step(self, s: Sample) -> Estimate:
+        """Integrate the sample's increments and return the state at ``s.t``."""
+        k = _next(self, self._t)
+        dt = _dt(self._t[k - 1], s)
+        self._t[k] = s.t
+        self._dv[k] = np.asarray(s.dv) - self._ba * dt
+        self._dth[k] = np.asarray(s.dth) - self._bg * dt
+        ins_steps(k, k + 1, self._t, self._dv, self._dth, self._X)
+        self._k = k
+        ok = bool(np.isfinite(self._X[k]).all())
+        if not ok:
+            self._code, self._k_fail = 3, k
+        return Estimate(
+            float(s.t),
+            self._X[k].copy(),
+            None,
+            "ok" if ok else "diverged",
+            "" if ok else "non-finite INS state",
+        )
+
+    def states(self) -> np.ndarray:
+        """(k + 1, 9) the states so far, as :func:`~man_sim.nav.ins.run_ins` returns them."""
+        return self._X[: self._k + 1]
+
+
+def _capacity(capacity: int) -> int:
+    if capacity < 2:
+        raise ValueError(f"capacity {capacity}: an online run needs room for 2 steps or more")
+    return int(capacity)
+
+
+def _next(f, t: np.ndarray) -> int:
+    if f._code:
+        raise RuntimeError(f"the filter diverged at step {f._k_fail}: no further steps")
+    k = f._k + 1
+    if k >= len(t):
+        raise ValueError(f"step {k}: past the run's capacity of {len(t)} steps")
+    return k
+
+
+def _stepped(f, k: int, s: Sample, code: int, kf: int, X, Pd) -> Estimate:
+    f._k = k
+    if code:
+        f._code, f._k_fail = code, kf
+        r = f.result()
+        return Estimate(float(s.t), X[k].copy(), Pd[k].copy(), r.status, r.message)
+    return Estimate(float(s.t), X[k].copy(), Pd[k].copy(), "ok", "")

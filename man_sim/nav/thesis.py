@@ -328,23 +328,39 @@ def _ins_points(XT, SC, TR, dvx, dvy, dvz, dt, FT, series):
 @njit(cache=True, error_model="numpy")
 def man_kernel(t, dv, gyro, ctrl, rho, tas, alpha, beta, hbaro, x0, P0, Qd, Rd,
                use_air, use_alt, wind, cv, pv, J, Jinv, Wm, Wc, lam):
-    """The whole MAN run (see module docstring). Returns (X, Pdiag, innov, code, k_fail).
-
-    Every array is allocated once, before the loop; measurement-size arrays at the largest
-    size (:data:`~man_sim.nav.layout.H_MAX` = 13) and used in their first m entries.
-    """
+    """The whole MAN run (see module docstring): row 0 from ``x0``, ``P0``, then
+    :func:`man_steps` over steps 1 .. N − 1. Returns (X, Pdiag, innov, code, k_fail)."""
     N = t.shape[0]
     n = L.N_THESIS
-    ns = NS
-    nm = L.H_MAX
     X = np.full((N, n), np.nan)
     Pd = np.full((N, n), np.nan)
-    INN = np.full((N, nm), np.nan)
+    INN = np.full((N, L.H_MAX), np.nan)
     x = x0.copy()
     P = P0.copy()
     for i in range(n):
         X[0, i] = x[i]
         Pd[0, i] = P[i, i]
+    code, k = man_steps(1, N, t, dv, gyro, ctrl, rho, tas, alpha, beta, hbaro, Qd, Rd, use_air,
+                        use_alt, wind, cv, pv, J, Jinv, Wm, Wc, lam, x, P, X, Pd, INN)
+    return X, Pd, INN, code, k
+
+
+@njit(cache=True, error_model="numpy")
+def man_steps(k0, k1, t, dv, gyro, ctrl, rho, tas, alpha, beta, hbaro, Qd, Rd, use_air, use_alt,
+              wind, cv, pv, J, Jinv, Wm, Wc, lam, x, P, X, Pd, INN):
+    """Steps k0 .. k1 − 1 of the MAN run, in place on the state ``x``, ``P`` and the outputs
+    ``X``, ``Pd``, ``INN`` (:func:`man_kernel`'s). Step k reads the inputs at rows k − 1 and k
+    only, so a caller may fill them as the samples arrive (:mod:`man_sim.nav.online`). Returns
+    (code, k): 0 and k1, or the failure code (1 P, 2 S not positive definite, 3 non-finite) and
+    its step.
+
+    The scratch arrays are allocated once per call, before the loop; measurement-size arrays at
+    the largest size (:data:`~man_sim.nav.layout.H_MAX` = 13) and used in their first m entries.
+    No value in them outlives a step.
+    """
+    n = L.N_THESIS
+    ns = NS
+    nm = L.H_MAX
     U = np.empty((n, n))
     Sg = np.empty((ns, n))
     Sf = np.empty((ns, n))
@@ -365,10 +381,10 @@ def man_kernel(t, dv, gyro, ctrl, rho, tas, alpha, beta, hbaro, x0, P0, Qd, Rd,
     rows = np.empty(nm, dtype=np.int64)
     uwork = update_work(n, nm)
     u4 = np.empty(4)
-    for k in range(1, N):
+    for k in range(k0, k1):
         dt = t[k] - t[k - 1]
         if not sigma_points_nb(x, P, lam, U, Sg):
-            return X, Pd, INN, 1, k
+            return 1, k
         sigma_trig_nb(x, U, TR)
         # state-major copy of the sigma points (for the VDM passes): state i in row i
         for s in range(NS):
@@ -458,7 +474,7 @@ def man_kernel(t, dv, gyro, ctrl, rho, tas, alpha, beta, hbaro, x0, P0, Qd, Rd,
             for s in range(ns):
                 Hz[s, m - 1] = Sf[s, L.H]
         if not ukf_update_nb(x, P, DX, Hz, m, z, Rm, Wm, Wc, uwork, innov):
-            return X, Pd, INN, 2, k
+            return 2, k
         x[L.YAW] = wrap_pi_exact_nb(x[L.YAW])
         finite = True
         for i in range(n):
@@ -468,11 +484,11 @@ def man_kernel(t, dv, gyro, ctrl, rho, tas, alpha, beta, hbaro, x0, P0, Qd, Rd,
                 if not math.isfinite(P[i, j]):
                     finite = False
         if not finite:
-            return X, Pd, INN, 3, k
+            return 3, k
         for i in range(n):
             X[k, i] = x[i]
             Pd[k, i] = P[i, i]
         for j in range(m):
             INN[k, rows[j]] = innov[j]
-    return X, Pd, INN, 0, N
+    return 0, k1
 # fmt: on

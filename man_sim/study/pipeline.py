@@ -42,7 +42,7 @@ from man_sim.nav.floor import air_data_floor
 from man_sim.nav.gpsins import GpsInsNoise, gps_inputs
 from man_sim.nav.ins import gyro_rates, run_ins
 from man_sim.nav.man import ManInputs, StrapdownInputs, run_man, run_strapdown
-from man_sim.nav.online import OnlineStrapdown, sample_at
+from man_sim.nav.online import OnlineFilter, OnlineIns, OnlineStrapdown, OnlineThesis, sample_at
 from man_sim.nav.registry import Architecture
 from man_sim.nav.start import Start, start_state
 from man_sim.nav.tuning import Tuning, carried, derive, thesis_tuning
@@ -351,21 +351,16 @@ class StrapdownProblem:
         )
 
 
-def strapdown_problem(spec: RunSpec, inp: NavInputs, st: Start) -> StrapdownProblem:
-    """The strapdown run of ``spec`` from t = 0: raw increments (the filter calibrates the IMU
-    itself while GPS is up; consider blocks freeze at the outage), all sensor rows, the truth
-    at t = 0 as x0 and the derived tuning (:func:`man_sim.nav.tuning.derive`) of the nominal
-    grade and the told sensors. A filter carries the blocks of the errors it is told of (the
-    VDM's structural residual, the pitot and vane biases: :func:`man_sim.nav.tuning.carried`)."""
-    scfg = spec.sensors_told
-    arch = carried(spec.key.architecture, scfg, spec.expectation)
-    t = inp.t
-    mn = float(np.linalg.norm(scfg.mag.field_ned)) or 1.0
+def strapdown_inputs(spec: RunSpec, inp: NavInputs, st: Start) -> StrapdownInputs:
+    """The run's sensors as the filters take them (:class:`~man_sim.nav.man.StrapdownInputs`,
+    from t = 0): raw increments, every aiding row, the magnetometer over the told Earth field's
+    magnitude, and GPS only when the sortie has a GPS phase."""
+    mn = float(np.linalg.norm(spec.sensors_told.mag.field_ned)) or 1.0
     # a sortie without a GPS outage is GPS-denied from t = 0 for every filter (the scenario
     # contract, :class:`man_sim.flight.scenario.Gps`): the GPS rows see no sample
     gps = inp.gps if st.gps_start else np.full_like(inp.gps, np.nan)
-    si = StrapdownInputs(
-        t,
+    return StrapdownInputs(
+        inp.t,
         inp.dv,
         inp.dth,
         inp.controls,
@@ -377,6 +372,19 @@ def strapdown_problem(spec: RunSpec, inp: NavInputs, st: Start) -> StrapdownProb
         inp.mag / mn,
         gps,
     )
+
+
+def strapdown_problem(spec: RunSpec, inp: NavInputs, st: Start) -> StrapdownProblem:
+    """The strapdown run of ``spec`` from t = 0: raw increments (the filter calibrates the IMU
+    itself while GPS is up; consider blocks freeze at the outage), all sensor rows
+    (:func:`strapdown_inputs`), the truth at t = 0 as x0 and the derived tuning
+    (:func:`man_sim.nav.tuning.derive`) of the nominal grade and the told sensors. A filter
+    carries the blocks of the errors it is told of (the VDM's structural residual, the pitot and
+    vane biases: :func:`man_sim.nav.tuning.carried`)."""
+    scfg = spec.sensors_told
+    arch = carried(spec.key.architecture, scfg, spec.expectation)
+    t = inp.t
+    si = strapdown_inputs(spec, inp, st)
     dt = float(np.median(np.diff(t)))
     x0 = np.zeros(arch.n)
     x0[: L.NAV] = inp.truth9[0]
@@ -387,6 +395,47 @@ def strapdown_problem(spec: RunSpec, inp: NavInputs, st: Start) -> StrapdownProb
     return StrapdownProblem(
         si, arch, spec.airframe, x0, tun.p0**2, tun, spec.settings.sigma, t_cons
     )
+
+
+def online_for(spec: RunSpec, inp: NavInputs, st: Start) -> tuple[OnlineFilter, int]:
+    """The run's filter online (:mod:`man_sim.nav.online`) and the step it starts at: a
+    strapdown filter from t = 0, the thesis formulation and INS alone from the outage step
+    ``st.k0`` with the GPS/INS EKF's solution and bias estimates, as :func:`navigate` runs them.
+    Fed ``sample_at(strapdown_inputs(spec, inp, st), k)`` from the next step on, it gives
+    :func:`navigate`'s estimates bit for bit (``tests/test_online.py``)."""
+    arch = spec.key.architecture
+    si = strapdown_inputs(spec, inp, st)
+    if arch.formulation == "strapdown":
+        return strapdown_problem(spec, inp, st).online(), 0
+    k0 = st.k0
+    first = sample_at(si, k0)
+    cap = len(inp.t) - k0
+    if arch.name == "ins":
+        return OnlineIns(st.x9, first, cap, st.bias_accel, st.bias_gyro), k0
+    if arch.formulation != "thesis":
+        raise ValueError(f"{arch.name!r} has no online filter (formulation {arch.formulation})")
+    t = inp.t[k0:]
+    q, r = thesis_tuning(spec.settings.tuning, float(np.median(np.diff(t))))
+    dth1 = inp.dth[k0 + 1] - st.bias_gyro * (t[1] - t[0])
+    x0 = np.concatenate([st.x9, dth1 / (t[1] - t[0])])
+    a, b, kp = spec.settings.sigma
+    f = OnlineThesis(
+        arch.name,
+        spec.airframe,
+        x0,
+        st.P0,
+        first,
+        cap,
+        q,
+        r * spec.key.r_scale,
+        spec.settings.tuning,
+        a,
+        b,
+        kp,
+        bias_accel=st.bias_accel,
+        bias_gyro=st.bias_gyro,
+    )
+    return f, k0
 
 
 def _solution_frame(t, est, p_diag, err, truth9) -> pd.DataFrame:
