@@ -243,7 +243,7 @@ def test_missing_air_data_rows(case):
 # --- the generic UKF machinery against filterpy on a well-conditioned nonlinear model -------
 # The MAN comparison above is limited by the MAN model's own round-off floor; on a model whose
 # arithmetic is well conditioned the same kernels (sigma_points_nb, unscented_mean_cov_nb,
-# ukf_update_nb — exactly what man_kernel calls) equal filterpy to 1e-9 σ and far below.
+# ukf_update_nb — exactly what man_steps calls) equal filterpy to 1e-9 σ and far below.
 def _vdp_f(x, dt):
     """Two coupled Van der Pol oscillators, one RK2 step (nonlinear f)."""
 

@@ -302,16 +302,6 @@ def ins_steps(k0, k1, t, dv, dth, out):
                             dth[k, 0], dth[k, 1], dth[k, 2], t[k] - t[k - 1])
         for i in range(9):
             out[k, i] = r[i]
-
-
-@njit(cache=True, error_model="numpy")
-def _run_ins_kernel(x0, t, dv, dth):
-    n = t.shape[0]
-    out = np.empty((n, 9))
-    for i in range(9):
-        out[0, i] = x0[i]
-    ins_steps(1, n, t, dv, dth, out)
-    return out
 # fmt: on
 
 
@@ -327,7 +317,11 @@ def run_ins(x0, t, dv, dth) -> np.ndarray:
     dth = kernel_array(dth).reshape(-1, 3)
     if not (len(t) == len(dv) == len(dth)):
         raise ValueError(f"length mismatch: t {len(t)}, dv {len(dv)}, dth {len(dth)}")
-    return _run_ins_kernel(kernel_array(x0, shape=(9,)), t, dv, dth)
+    out = np.empty((len(t), 9))
+    if len(t):
+        out[0] = kernel_array(x0, shape=(9,))
+    ins_steps(1, len(t), t, dv, dth, out)
+    return out
 
 
 def gyro_rates(t: np.ndarray, dth: np.ndarray) -> np.ndarray:

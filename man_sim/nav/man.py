@@ -28,7 +28,7 @@ from man_sim.nav import layout as L
 from man_sim.nav import registry
 from man_sim.nav import strapdown as SD
 from man_sim.nav.ins import gyro_rates, ins_step
-from man_sim.nav.thesis import _h_sigma, man_kernel
+from man_sim.nav.thesis import _h_sigma, man_start, man_steps
 from man_sim.nav.tuning import Tuning, thesis_tuning
 from man_sim.nav.ukf import merwe_weights
 from man_sim.nav.vdm import VDM
@@ -147,8 +147,10 @@ def run_strapdown(
     samples: both run :func:`man_sim.nav.strapdown.strapdown_steps` on a :func:`strapdown_setup`.
     """
     su = strapdown_setup(inputs, arch, airframe, x0, P0, tun, sigma, p9_every, t_consider)
-    X, Pd, P9, INN, code, kf, ngate = SD.strapdown_kernel(su.inp, su.model, su.cfg, su.x0, su.P0)
-    return strapdown_result(su, X, Pd, P9, INN, int(code), int(kf), int(ngate))
+    N = len(su.inp.t)
+    x, P, w, X, Pd, P9, INN = SD.strapdown_start(su.cfg, su.x0, su.P0, N)
+    code, kf = SD.strapdown_steps(1, N, su.inp, su.model, su.cfg, x, P, w, X, Pd, P9, INN)
+    return strapdown_result(su, X, Pd, P9, INN, int(code), int(kf), int(SD.n_gated(w)))
 
 
 @dataclass
@@ -319,7 +321,9 @@ def run_man(
     Returns a :class:`ManResult`; a divergence returns status ``diverged`` with the time.
     """
     su = man_setup(inputs, arch, airframe, x0, P0, q, r, tune, alpha, beta, kappa, wind)
-    X, Pd, INN, code, kf = man_kernel(*su.arrays, su.x0, su.P0, *su.params)
+    N = len(su.arrays[0])
+    x, P, X, Pd, INN = man_start(su.x0, su.P0, N)
+    code, kf = man_steps(1, N, *su.arrays, *su.params, x, P, X, Pd, INN)
     return man_result(su, X, Pd, INN, int(code), int(kf))
 
 
@@ -327,7 +331,7 @@ def run_man(
 class ManSetup:
     """The thesis kernel's arguments for one run (:func:`man_setup`): ``arrays`` the inputs
     (t, dv, gyro, controls, ρ, tas, α, β, h), ``x0`` (12,), ``P0`` (12, 12) and ``params`` the
-    rest in :func:`~man_sim.nav.thesis.man_kernel`'s order (Q, R, the rows used, the wind, the
+    rest in :func:`~man_sim.nav.thesis.man_steps`'s order (Q, R, the rows used, the wind, the
     VDM, the sigma-point weights); ``meta`` the run's tuning."""
 
     arch: str
@@ -425,11 +429,11 @@ def filterpy_reference(
     point and ``hx`` (called in the same order) takes the matching one. Yaw is handled with
     filterpy's hooks (``x_mean_fn`` unwraps about the central point, ``residual_x`` wraps,
     both with :func:`man_sim.core.attitude.wrap_pi_exact`) and wrapped after each update, the same
-    arithmetic as :func:`man_kernel`. Uses every measurement row of ``arch`` each step.
+    arithmetic as :func:`~man_sim.nav.thesis.man_steps`. Uses every measurement row of ``arch`` each step.
 
     filterpy 2.0's ``predict`` ends by re-drawing ``sigmas_f`` from (x⁻, P⁻); those points have
     no prior counterpart for the VDM, so the reference restores the propagated points (the
-    classic UKF of Wan & van der Merwe, which :func:`man_kernel` implements) before ``update``.
+    classic UKF of Wan & van der Merwe, which :func:`~man_sim.nav.thesis.man_steps` implements) before ``update``.
     """
     use_air, use_alt = ARCHS[arch]
     rows = list(range(9)) + ([9, 10, 11] if use_air else []) + ([12] if use_alt else [])
@@ -504,7 +508,7 @@ def filterpy_reference(
         if use_alt:
             z[12] = inp.h[k]
         ukf.update(z[rows])
-        ukf.x[8] = wrap_pi_exact(ukf.x[8])  # as man_kernel: the yaw estimate kept in [-π, π)
+        ukf.x[8] = wrap_pi_exact(ukf.x[8])  # as man_steps: the yaw estimate kept in [-π, π)
         return ukf
 
     return step

@@ -73,8 +73,9 @@ scale/misalignment term (its transients; the coherent lift-axis part is the m_a 
 sub-step turbulence and — without wind states — the unknown wind, both through the
 finite-difference wind sensitivities of the aircraft at that point (:func:`wind_sensitivity`).
 
-The kernel is a sequence of named stages (:func:`strapdown_kernel`; ``docs/ARCHITECTURE.md``
-lists them and the recipes for a new row kind or block). Outputs: ``X`` (N, n), ``Pd`` (N, n) variances, ``P9`` (⌈N/dec⌉, 9, 9) the navigation block of
+The kernel is :func:`strapdown_start` and :func:`strapdown_steps`, a sequence of named stages
+(``docs/ARCHITECTURE.md`` lists them and the recipes for a new row kind or block). A batch run
+takes every step in one call, an online run (:mod:`man_sim.nav.online`) one step per call. Outputs: ``X`` (N, n), ``Pd`` (N, n) variances, ``P9`` (⌈N/dec⌉, 9, 9) the navigation block of
 P every ``dec`` steps (for the full-covariance NEES), ``INN`` (N, M_MAX) innovations by
 :data:`~man_sim.nav.layout.MEAS_NAMES` (NaN where unused), the status code and step.
 Divergence (Cholesky failure, non-finite state) ends the run; no exception escapes.
@@ -1113,7 +1114,12 @@ def strapdown_start(cfg, x0, P0, N):
     """The run's state before step 1: ``x0`` (n,) and ``P0`` (n, n) in NED turned into the heading
     frame the filter carries (module docstring), the work arrays (:class:`Work`) and the outputs
     for ``N`` steps with row 0 written. Returns (x, P, w, X, Pd, P9, INN): the state and its
-    covariance (heading frame) and the outputs of :func:`strapdown_kernel`."""
+    covariance (heading frame); the state (N, n) and its variances (N, n) in NED, the navigation
+    block of P every ``cfg.dec`` steps, the innovations (N, M_MAX) by
+    :data:`~man_sim.nav.layout.MEAS_NAMES`, each row written as its step is taken
+    (:func:`strapdown_steps`).
+
+    The run: ``inp`` :class:`Inputs`, ``model`` :class:`Model`, ``cfg`` :class:`Config`."""
     n = x0.shape[0]
     iw = cfg.lay[L.B_WIND]
     X = np.full((N, n), np.nan)
@@ -1145,8 +1151,10 @@ def strapdown_start(cfg, x0, P0, N):
 def strapdown_steps(k0, k1, inp, model, cfg, x, P, w, X, Pd, P9, INN):
     """Steps k0 .. k1 − 1 of the run, in place on the state ``x``, ``P`` (heading frame), the work
     arrays ``w`` and the outputs (:func:`strapdown_start`). Step k reads ``inp`` at rows k − 1 and
-    k only, so a caller may fill the rows as the samples arrive (:mod:`man_sim.nav.online`).
-    Returns (code, k): :data:`OK` and k1, or the failure code and its step.
+    k only, so a caller may fill the rows as the samples arrive (:mod:`man_sim.nav.online`); a
+    batch run (:func:`man_sim.nav.man.run_strapdown`) takes steps 1 .. N − 1 in one call.
+    Returns (code, k): :data:`OK` and k1, or the failure code (:data:`BAD_P`, :data:`BAD_S`,
+    :data:`NON_FINITE`) and its step.
 
     Each step: :func:`model_error_decay`, sigma points, :func:`propagate_points`,
     :func:`accel_scale_q`, :func:`wind_pull`, the predict (:func:`~man_sim.nav.ukf.
@@ -1185,20 +1193,3 @@ def n_gated(w):
     """The force samples the innovation gate has left out so far (:class:`Work`'s counter, which
     Python cannot read from the structref itself)."""
     return w.stat[ST_N_GATED]
-
-
-@njit(**JIT)
-def strapdown_kernel(inp, model, cfg, x0, P0):
-    """The whole strapdown MAN run (module docstring): ``inp`` :class:`Inputs`, ``model``
-    :class:`Model`, ``cfg`` :class:`Config`, ``x0`` (n,) and ``P0`` (n, n) in NED.
-    :func:`strapdown_start`, then :func:`strapdown_steps` over steps 1 .. N − 1.
-
-    Returns (X, Pd, P9, INN, code, k_fail, n_gated): the state (N, n), its variances (N, n), the
-    navigation block of P every ``cfg.dec`` steps, the innovations (N, M_MAX) by
-    :data:`~man_sim.nav.layout.MEAS_NAMES`; ``code`` :data:`OK`, :data:`BAD_P`,
-    :data:`BAD_S` or :data:`NON_FINITE` at step ``k_fail``; ``n_gated`` the force samples the
-    innovation gate left out."""
-    N = inp.t.shape[0]
-    x, P, w, X, Pd, P9, INN = strapdown_start(cfg, x0, P0, N)
-    code, k = strapdown_steps(1, N, inp, model, cfg, x, P, w, X, Pd, P9, INN)
-    return X, Pd, P9, INN, code, k, w.stat[ST_N_GATED]

@@ -75,7 +75,7 @@ kernels index ``ARRAY[ROW + s]`` for sigma point s. All kernels use numba's
 raising; without it every division carries a zero test and no loop vectorises).
 ``benchmarks/nav.py`` measures the step.
 
-Numerics (measured in ``tests/test_ukf.py``): :func:`man_kernel` equals
+Numerics (measured in ``tests/test_ukf.py``): :func:`man_steps` equals
 :func:`filterpy_reference` to a few 1e-8 of the filter's own σ per state over 100 steps at
 α = 0.5, which is the round-off sensitivity of the filter itself (filterpy against filterpy
 with a 1-ulp change of x0 differs by the same amount). Two things set it: the
@@ -307,7 +307,7 @@ def sigma_trig_nb(x, U, TR):
 @inlined
 def _ins_points(XT, SC, TR, dvx, dvy, dvz, dt, FT, series):
     """The INS step (eq. 2.35) of all NS sigma points, state-major (``XT``, ``SC``, ``TR`` as in
-    :func:`man_kernel`) into ``FT`` (rows ``FT_*``: lat lon h vN vE vD q0..q3). ``series`` must
+    :func:`man_steps`) into ``FT`` (rows ``FT_*``: lat lon h vN vE vD q0..q3). ``series`` must
     be a constant at the call site: after inlining it selects the series-only step of
     :func:`~man_sim.nav.ins.ins_step_core` (branch-free, the loop vectorises) or the guarded
     one."""
@@ -326,11 +326,11 @@ def _ins_points(XT, SC, TR, dvx, dvy, dvz, dt, FT, series):
 
 
 @njit(cache=True, error_model="numpy")
-def man_kernel(t, dv, gyro, ctrl, rho, tas, alpha, beta, hbaro, x0, P0, Qd, Rd,
-               use_air, use_alt, wind, cv, pv, J, Jinv, Wm, Wc, lam):
-    """The whole MAN run (see module docstring): row 0 from ``x0``, ``P0``, then
-    :func:`man_steps` over steps 1 .. N − 1. Returns (X, Pdiag, innov, code, k_fail)."""
-    N = t.shape[0]
+def man_start(x0, P0, N):
+    """The run before step 1: the state ``x0`` (12,) and covariance ``P0`` (12, 12) copied and
+    the outputs for ``N`` steps, row 0 written. Returns (x, P, X, Pd, INN): the state (N, 12),
+    its variances (N, 12) and the innovations (N, H_MAX), each row written by :func:`man_steps`
+    as its step is taken."""
     n = L.N_THESIS
     X = np.full((N, n), np.nan)
     Pd = np.full((N, n), np.nan)
@@ -340,17 +340,16 @@ def man_kernel(t, dv, gyro, ctrl, rho, tas, alpha, beta, hbaro, x0, P0, Qd, Rd,
     for i in range(n):
         X[0, i] = x[i]
         Pd[0, i] = P[i, i]
-    code, k = man_steps(1, N, t, dv, gyro, ctrl, rho, tas, alpha, beta, hbaro, Qd, Rd, use_air,
-                        use_alt, wind, cv, pv, J, Jinv, Wm, Wc, lam, x, P, X, Pd, INN)
-    return X, Pd, INN, code, k
+    return x, P, X, Pd, INN
 
 
 @njit(cache=True, error_model="numpy")
 def man_steps(k0, k1, t, dv, gyro, ctrl, rho, tas, alpha, beta, hbaro, Qd, Rd, use_air, use_alt,
               wind, cv, pv, J, Jinv, Wm, Wc, lam, x, P, X, Pd, INN):
     """Steps k0 .. k1 − 1 of the MAN run, in place on the state ``x``, ``P`` and the outputs
-    ``X``, ``Pd``, ``INN`` (:func:`man_kernel`'s). Step k reads the inputs at rows k − 1 and k
-    only, so a caller may fill them as the samples arrive (:mod:`man_sim.nav.online`). Returns
+    ``X``, ``Pd``, ``INN`` (:func:`man_start`'s). Step k reads the inputs at rows k − 1 and k
+    only, so a caller may fill them as the samples arrive (:mod:`man_sim.nav.online`); a batch
+    run (:func:`man_sim.nav.man.run_man`) takes steps 1 .. N − 1 in one call. Returns
     (code, k): 0 and k1, or the failure code (1 P, 2 S not positive definite, 3 non-finite) and
     its step.
 

@@ -31,10 +31,10 @@ from man_sim.sensors import SensorConfig, resolve_grade
 KERNELS: tuple[str, ...] = ("strapdown", "gpsins", "thesis", "ins")
 #: The numba dispatcher behind each kernel.
 DISPATCHERS = {
-    "strapdown": strapdown.strapdown_kernel,
+    "strapdown": strapdown.strapdown_steps,
     "gpsins": gpsins.gpsins_kernel,
-    "thesis": thesis.man_kernel,
-    "ins": ins._run_ins_kernel,
+    "thesis": thesis.man_steps,
+    "ins": ins.ins_steps,
 }
 #: Steps of the tiny problems.
 _N = 4
