@@ -114,7 +114,41 @@ def sample_at(inputs: StrapdownInputs, k: int) -> Sample:
     )
 
 
-class OnlineStrapdown:
+class _Stepped:
+    """The step count and divergence state every online filter keeps."""
+
+    _k: int = 0
+    _code: int = 0
+    _k_fail: int = 0
+
+    @property
+    def k(self) -> int:
+        """The last step taken (0: none yet, the initial state)."""
+        return self._k
+
+    def _next(self, t: np.ndarray, s: Sample) -> tuple[int, float]:
+        """The next step and its interval (s), checked: no step after a divergence, none past
+        the capacity, none that does not move time forward."""
+        if self._code:
+            raise RuntimeError(f"the filter diverged at step {self._k_fail}: no further steps")
+        k = self._k + 1
+        if k >= len(t):
+            raise ValueError(f"step {k}: past the run's capacity of {len(t)} steps")
+        if not s.t > t[k - 1]:
+            raise ValueError(f"sample time {s.t} s is not after the last one, {t[k - 1]} s")
+        return k, s.t - t[k - 1]
+
+    def _done(self, k: int, s: Sample, code: int, kf: int, X, Pd) -> Estimate:
+        """Step ``k`` taken with the kernel's ``code`` (failing at ``kf``): its estimate."""
+        self._k = k
+        if code:
+            self._code, self._k_fail = code, kf
+            r = self.result()
+            return Estimate(float(s.t), X[k].copy(), Pd[k].copy(), r.status, r.message)
+        return Estimate(float(s.t), X[k].copy(), Pd[k].copy(), "ok", "")
+
+
+class OnlineStrapdown(_Stepped):
     """A strapdown-formulation architecture stepped sample by sample (module docstring).
 
     ``arch``, ``airframe``, ``x0``, ``P0``, ``tun``, ``sigma``, ``p9_every`` and ``t_consider`` are
@@ -153,20 +187,12 @@ class OnlineStrapdown:
         self._x, self._P, self._w, self._X, self._Pd, self._P9, self._INN = SD.strapdown_start(
             su.cfg, su.x0, su.P0, N
         )
-        self._k = 0
-        self._code, self._k_fail = 0, 0
 
     # -------------------------------------------------------------------------------- steps
 
-    @property
-    def k(self) -> int:
-        """The last step taken (0: none yet, the initial state)."""
-        return self._k
-
     def step(self, s: Sample) -> Estimate:
         """Fuse the sample of the next step and return the estimate at ``s.t``."""
-        k = _next(self, self._raw.t)
-        _dt(self._raw.t[k - 1], s)
+        k, _ = self._next(self._raw.t, s)
         self._write(k, s)
         self._measure(k)
         su = self._su
@@ -184,7 +210,7 @@ class OnlineStrapdown:
             self._P9,
             self._INN,
         )
-        return _stepped(self, k, s, int(code), int(kf), self._X, self._Pd)
+        return self._done(k, s, int(code), int(kf), self._X, self._Pd)
 
     def result(self) -> ManResult:
         """The run so far, steps 0 .. :attr:`k`, as :func:`~man_sim.nav.man.run_strapdown`
@@ -237,13 +263,7 @@ class OnlineStrapdown:
         self._su.inp.z[k] = measurement_matrix(win, win.t, win.dv)[-1]
 
 
-def _dt(t_prev: float, s: Sample) -> float:
-    if not s.t > t_prev:
-        raise ValueError(f"sample time {s.t} s is not after the last one, {t_prev} s")
-    return s.t - t_prev
-
-
-class OnlineThesis:
+class OnlineThesis(_Stepped):
     """A thesis-formulation architecture (thesis §2.4.3, :func:`~man_sim.nav.man.run_man`)
     stepped sample by sample, from the GPS/INS solution at the outage.
 
@@ -291,17 +311,10 @@ class OnlineThesis:
         self._INN = np.full((N, len(self._su.params[1])), np.nan)
         self._x, self._P = self._su.x0.copy(), self._su.P0.copy()
         self._X[0], self._Pd[0] = self._x, np.diag(self._P)
-        self._k, self._code, self._k_fail = 0, 0, 0
-
-    @property
-    def k(self) -> int:
-        """The last step taken (0: none yet, the initial state)."""
-        return self._k
 
     def step(self, s: Sample) -> Estimate:
         """Fuse the sample of the next step and return the estimate at ``s.t``."""
-        k = _next(self, self._su.arrays[0])
-        dt = _dt(self._su.arrays[0][k - 1], s)
+        k, dt = self._next(self._su.arrays[0], s)
         self._write(k, s, dt)
         code, kf = man_steps(
             k,
@@ -314,7 +327,7 @@ class OnlineThesis:
             self._Pd,
             self._INN,
         )
-        return _stepped(self, k, s, int(code), int(kf), self._X, self._Pd)
+        return self._done(k, s, int(code), int(kf), self._X, self._Pd)
 
     def result(self) -> ManResult:
         """The run so far, steps 0 .. :attr:`k`, as :func:`~man_sim.nav.man.run_man` returns it
@@ -336,7 +349,7 @@ class OnlineThesis:
             a[k] = np.nan if v is None else v
 
 
-class OnlineIns:
+class OnlineIns(_Stepped):
     """INS alone (:func:`~man_sim.nav.ins.run_ins`) stepped sample by sample from ``x9`` (9,),
     the increments less ``bias_accel``·dt and ``bias_gyro``·dt (the GPS/INS EKF's estimates)."""
 
@@ -357,17 +370,10 @@ class OnlineIns:
         self._bg = np.asarray(bias_gyro, dtype=np.float64)
         self._t[0] = first.t
         self._X[0] = np.asarray(x9, dtype=np.float64)
-        self._k, self._code, self._k_fail = 0, 0, 0
-
-    @property
-    def k(self) -> int:
-        """The last step taken (0: none yet, the initial state)."""
-        return self._k
 
     def step(self, s: Sample) -> Estimate:
         """Integrate the sample's increments and return the state at ``s.t``."""
-        k = _next(self, self._t)
-        dt = _dt(self._t[k - 1], s)
+        k, dt = self._next(self._t, s)
         self._t[k] = s.t
         self._dv[k] = np.asarray(s.dv) - self._ba * dt
         self._dth[k] = np.asarray(s.dth) - self._bg * dt
@@ -393,21 +399,3 @@ def _capacity(capacity: int) -> int:
     if capacity < 2:
         raise ValueError(f"capacity {capacity}: an online run needs room for 2 steps or more")
     return int(capacity)
-
-
-def _next(f, t: np.ndarray) -> int:
-    if f._code:
-        raise RuntimeError(f"the filter diverged at step {f._k_fail}: no further steps")
-    k = f._k + 1
-    if k >= len(t):
-        raise ValueError(f"step {k}: past the run's capacity of {len(t)} steps")
-    return k
-
-
-def _stepped(f, k: int, s: Sample, code: int, kf: int, X, Pd) -> Estimate:
-    f._k = k
-    if code:
-        f._code, f._k_fail = code, kf
-        r = f.result()
-        return Estimate(float(s.t), X[k].copy(), Pd[k].copy(), r.status, r.message)
-    return Estimate(float(s.t), X[k].copy(), Pd[k].copy(), "ok", "")
