@@ -1,9 +1,11 @@
-"""The strapdown MAN filter run online: one sensor sample in, one estimate out.
+"""Every filter run online: one sensor sample in, one estimate out.
 
-A batch run (:func:`man_sim.nav.man.run_strapdown`) and an online one share one code path. Both
-build the kernel's arguments with :func:`man_sim.nav.man.strapdown_setup` and advance the filter
-with :func:`man_sim.nav.strapdown.strapdown_steps`: the batch run over all steps at once, the
-online one a step at a time, as the samples arrive. Step k reads the sensor rows k − 1 and k only,
+A batch run and an online one share one code path. For the strapdown formulation both build the
+kernel's arguments with :func:`man_sim.nav.man.strapdown_setup` and advance the filter with
+:func:`man_sim.nav.strapdown.strapdown_steps`: the batch run over all steps at once, the online
+one a step at a time, as the samples arrive (the thesis formulation likewise with
+:func:`~man_sim.nav.man.man_setup` and :func:`~man_sim.nav.thesis.man_steps`, INS alone with
+:func:`~man_sim.nav.ins.ins_steps`). Step k reads the sensor rows k − 1 and k only,
 so an online run fed the batch run's samples gives its estimates bit for bit (``tests/test_online.py``).
 
 Usage, with the same arguments as :func:`~man_sim.nav.man.run_strapdown`::
@@ -45,8 +47,8 @@ from man_sim.nav.man import (
 from man_sim.nav.thesis import man_steps
 from man_sim.nav.tuning import Tuning
 
-#: The per-step fields of :class:`Sample` that are vectors, with their length.
-_VECTOR = {"dv": 3, "dth": 3, "controls": 4, "mag": 3, "gps": L.N_GPS}
+#: The aiding fields of :class:`Sample` that are vectors, with their length.
+_VECTOR = {"mag": 3, "gps": L.N_GPS}
 #: The aiding sensors' fields (optional: ``None`` is "no sample this step").
 _AIDING = ("tas", "alpha", "beta", "h", "mag", "gps")
 
@@ -182,8 +184,19 @@ class OnlineStrapdown(_Stepped):
         self._su = strapdown_setup(
             self._raw, arch, airframe, x0, P0, tun, sigma, p9_every, t_consider
         )
-        self._measure(0)
         su = self._su
+        # the kernel's arrays are the raw ones (kernel_array copies only what is not already a
+        # C-contiguous float64 array), so a row written to the raw inputs is the kernel's too
+        pairs = (
+            (su.inp.t, self._raw.t),
+            (su.inp.dv, self._raw.dv),
+            (su.inp.dth, self._raw.dth),
+            (su.inp.ctrl, self._raw.controls),
+            (su.inp.rho, self._raw.rho),
+        )
+        if not all(np.shares_memory(a, b) for a, b in pairs):
+            raise RuntimeError("the kernel's inputs copied the online buffers (kernel_array)")
+        self._measure(0)
         self._x, self._P, self._w, self._X, self._Pd, self._P9, self._INN = SD.strapdown_start(
             su.cfg, su.x0, su.P0, N
         )
@@ -231,7 +244,7 @@ class OnlineStrapdown(_Stepped):
     # -------------------------------------------------------------------------------- inputs
 
     def _write(self, k: int, s: Sample) -> None:
-        """Row ``k`` of the raw inputs (and, after the setup, of the kernel's own arrays)."""
+        """Row ``k`` of the raw inputs, which the kernel's own arrays share."""
         raw = self._raw
         raw.t[k] = s.t
         raw.dv[k] = s.dv
@@ -241,13 +254,6 @@ class OnlineStrapdown(_Stepped):
         for n in _AIDING:
             v = getattr(s, n)
             getattr(raw, n)[k] = np.nan if v is None else v
-        if hasattr(self, "_su"):
-            inp = self._su.inp
-            inp.t[k] = s.t
-            inp.dv[k] = s.dv
-            inp.dth[k] = s.dth
-            inp.ctrl[k] = s.controls
-            inp.rho[k] = s.rho
 
     def _measure(self, k: int) -> None:
         """Row ``k`` of the kernel's measurement matrix, by

@@ -404,11 +404,10 @@ def online_for(spec: RunSpec, inp: NavInputs, st: Start) -> tuple[OnlineFilter, 
     Fed ``sample_at(strapdown_inputs(spec, inp, st), k)`` from the next step on, it gives
     :func:`navigate`'s estimates bit for bit (``tests/test_online.py``)."""
     arch = spec.key.architecture
-    si = strapdown_inputs(spec, inp, st)
     if arch.formulation == "strapdown":
         return strapdown_problem(spec, inp, st).online(), 0
     k0 = st.k0
-    first = sample_at(si, k0)
+    first = sample_at(strapdown_inputs(spec, inp, st), k0)
     cap = len(inp.t) - k0
     if arch.name == "ins":
         return OnlineIns(st.x9, first, cap, st.bias_accel, st.bias_gyro), k0
