@@ -23,9 +23,9 @@ from __future__ import annotations
 import math
 import struct
 import time
-from array import array
 from collections.abc import Callable
 from pathlib import Path
+from typing import Protocol
 
 import numpy as np
 import pandas as pd
@@ -244,6 +244,100 @@ def _recorder(getters, buf: bytearray) -> Callable[[int], None]:
     return ns["record"]
 
 
+class Navigator(Protocol):
+    """A filter in the flight loop (:func:`fly`): ``start`` gets truth row 0 and the planned
+    grid (s) and interval; ``nav`` the truth rows flown so far (``cols[name]`` valid to row
+    ``k``) and returns what the guidance reads, (lat, lon rad, h m, vN, vE m/s), or None to fly
+    on the truth; ``finish`` the last row once the flight has ended."""
+
+    def start(self, cols, t_truth: np.ndarray, dt: float) -> None: ...
+
+    def nav(self, cols, k: int) -> tuple[float, float, float, float, float] | None: ...
+
+    def finish(self, cols, k: int) -> None: ...
+
+
+class TruthRows:
+    """The Truth's columns made from the flight's raw buffers a block of log rows at a time
+    (:meth:`fill`), so a navigator in the loop sees the truth as it is flown; filled once over
+    the whole flight, it is the Truth of :func:`fly`, and any split gives the same bits (every
+    column is made row by row: the increments per interval from that interval's steps).
+
+    ``cols[name]`` is the column over the planned rows, valid up to :attr:`k`."""
+
+    def __init__(
+        self, log_rows, sub_rows, wind_rows, turb, nsub, sub, dt_log, dt_sim, mass, terrain_ft
+    ):
+        self._A, self._B, self._W, self._turb = log_rows, sub_rows, wind_rows, turb
+        self._nsub, self._sub = nsub, sub
+        self._dt, self._dt_sim, self._f_scale = dt_log, dt_sim, LBF / mass
+        self._terrain_ft = terrain_ft
+        self.M = np.empty((len(COLUMNS), len(log_rows)))
+        self.cols = dict(zip(COLUMNS, self.M, strict=True))
+        self.k = -1  #: the last row filled
+
+    def fill(self, k1: int) -> None:
+        """Make rows :attr:`k` + 1 … ``k1`` (their log rows and the steps before them exist)."""
+        r0 = self.k + 1
+        if k1 < r0:
+            return
+        nsub, sub, dt_sim = self._nsub, self._sub, self._dt_sim
+        A = self._A[r0 : k1 + 1].T  # one row per property
+        col = {c: v[r0 : k1 + 1] for c, v in self.cols.items()}
+        col["t"][:] = np.arange(r0, k1 + 1) * self._dt
+        for j, ((_, scale), name) in enumerate(zip(_LOG, _LOG_NAMES, strict=True)):
+            np.multiply(A[nsub + j], scale, out=col[name])
+        np.multiply(A[nsub + _LOG_NAMES.index("h")] - self._terrain_ft, FT, out=col["h_agl"])
+        # per-step samples in time order, from the log row before the block (the first
+        # interval's start): log-instant samples interleaved with the sub-steps
+        a = max(r0 - 1, 0)
+        nint = k1 - a  # intervals a+1 … k1
+        S = np.empty((nsub, nint * sub + 1))
+        S[:, ::sub] = self._A[a : k1 + 1, :nsub].T
+        if sub > 1 and nint > 0:
+            B = self._B[a:k1]
+            for j in range(1, sub):
+                S[:, j::sub] = B[:, j - 1].T
+        S[:3] *= self._f_scale
+        # log-instant samples of specific force and inertial rates
+        for i, c in enumerate(("fx", "fy", "fz", "p_i", "q_i", "r_i")):
+            col[c][:] = S[i, (r0 - a) * sub :: sub]
+        # increments over each log interval from the per-step samples: Δv the trapezoid, Δθ the
+        # angle pieces ω_j·dt (ω at the start of each step, as JSBSim's Buss1/Euler integrators)
+        first = 1 if r0 == 0 else 0  # row 0 has no interval before it
+        if first:
+            for c in ("dvx", "dvy", "dvz", "dthx", "dthy", "dthz"):
+                col[c][0] = 0.0
+        if nint > 0:
+            trap = 0.5 * dt_sim * (S[:3, 1:] + S[:3, :-1])
+            ang = dt_sim * S[3:, :-1]
+            dv = trap.reshape(3, nint, sub)
+            acc = dv[:, :, 0].copy()
+            for j in range(1, sub):
+                acc += dv[:, :, j]
+            for i, c in enumerate(("dvx", "dvy", "dvz")):
+                col[c][first:] = acc[i]
+            # Δθ: rotation vector of the interval, the sub-step pieces composed with the coning
+            # term (Bortz; Groves 2013 eq. 5.97): rv ← rv + b + ½ rv × b
+            pieces = ang.reshape(3, nint, sub)
+            r_0, r_1, r_2 = (pieces[i, :, 0].copy() for i in range(3))
+            for j in range(1, sub):
+                b0, b1, b2 = pieces[0, :, j], pieces[1, :, j], pieces[2, :, j]
+                c0, c1, c2 = r_1 * b2 - r_2 * b1, r_2 * b0 - r_0 * b2, r_0 * b1 - r_1 * b0
+                r_0, r_1, r_2 = r_0 + b0 + 0.5 * c0, r_1 + b1 + 0.5 * c1, r_2 + b2 + 0.5 * c2
+            col["dthx"][first:], col["dthy"][first:], col["dthz"][first:] = r_0, r_1, r_2
+        W = self._W[r0 : k1 + 1]
+        col["wn"][:], col["we"][:], col["wd"][:] = W[:, 0], W[:, 1], W[:, 2]
+        # turbulence rates applied during (t_k-1, t_k] were written at row k-1
+        for i, c in enumerate(("p_turb", "q_turb", "r_turb")):
+            if first:
+                col[c][0] = 0.0
+            col[c][first:] = (
+                self._turb[r0 + first - 1 : k1, 3 + i] if self._turb is not None else 0.0
+            )
+        self.k = k1
+
+
 def fly(
     sc: Scenario,
     seed: int | np.random.SeedSequence,
@@ -251,11 +345,15 @@ def fly(
     scenario_path: str = "",
     fg_out: str | None = None,
     realtime: float | None = None,
+    navigator: Navigator | None = None,
 ) -> Truth:
     """Fly ``sc`` with the aircraft ``xml``; ``seed`` drives turbulence. Returns the Truth.
 
     ``fg_out``: a JSBSim output-directive XML (e.g. FlightGear streaming); ``realtime``: if
     given, pace the loop to that multiple of real time (1.0 = real time) for live watching.
+    ``navigator``: a filter in the loop (:class:`Navigator`): the guidance then flies on its
+    estimate, and the altitude hold holds the estimated height (its command is moved by the
+    filter's height error, h_cmd + h − ĥ); the inner loops (attitude, airspeed) stay on the truth.
     """
     wall0 = time.perf_counter()
     sub = sc.sim_rate_hz // sc.log_rate_hz
@@ -320,6 +418,8 @@ def fly(
     set_wind = tuple(pm.get_node(p).set_double_value for p in _WIND_W)
     set_roll = pm.get_node("ap/roll-cmd-rad").set_double_value
     events = compile_script(sc)
+    h_cmd = [ap.h_agl_m, 0.0]  # the altitude hold's command and the filter's height error
+    set_h_cmd = pm.get_node("ap/h-agl-cmd-m").set_double_value
     guid = Guidance(sc)
     bank_command = guid.bank_command
     g_every = max(1, int(round(sc.log_rate_hz / ap.guidance_hz)))
@@ -342,9 +442,24 @@ def fly(
     i0 = 0  # index in log of the current row
     sub_off = 0  # byte offset of the next sub-step row
     record_all(0)
-    wind_buf = array("d", (wn0, we0, 0.0))  # wind applied over the interval ending there
-    wind_add = wind_buf.fromlist
+    wind_rows = np.empty((n_log + 1, 3))  # wind applied over the interval ending there
+    wind_rows[0] = wn0, we0, 0.0
+    rows = TruthRows(
+        np.frombuffer(log_bytes).reshape(n_log + 1, ncol),
+        np.frombuffer(sub_bytes).reshape(n_log, sub - 1, nsub) if sub > 1 else None,
+        wind_rows,
+        wind.turb,
+        nsub,
+        sub,
+        dt_log,
+        dt_sim,
+        mass,
+        terrain_ft,
+    )
     cur_wind = [wn0, we0, 0.0]
+    if navigator is not None:
+        rows.fill(0)
+        navigator.start(rows.cols, np.arange(n_log + 1) * dt_log, dt_log)
 
     # script events: an event at step s is applied just before the s-th fdm.run() (steps
     # counted from 1; one at step 0 with the first); only the log intervals that hold one
@@ -364,6 +479,9 @@ def fly(
                 e_ = events[ev_i]
                 if guid.handles(e_.prop):
                     guid.set(e_.prop, e_.value)
+                elif e_.prop == "ap/h-agl-cmd-m":
+                    h_cmd[0] = e_.value
+                    fdm[e_.prop] = e_.value + h_cmd[1]
                 else:
                     fdm[e_.prop] = e_.value
                 ev_i += 1
@@ -388,14 +506,26 @@ def fly(
         g_left -= 1
         if not g_left:
             g_left = g_every
-            set_roll(
-                bank_command(
-                    (log[i0 + I_LAT] - lat0) * mperlat,
-                    (log[i0 + I_LON] - lon0) * mperlon,
-                    log[i0 + I_VN] * FT,
-                    log[i0 + I_VE] * FT,
+            est = None
+            if navigator is not None:
+                rows.fill(k - 1)
+                est = navigator.nav(rows.cols, k - 1)
+            if est is None:
+                set_roll(
+                    bank_command(
+                        (log[i0 + I_LAT] - lat0) * mperlat,
+                        (log[i0 + I_LON] - lon0) * mperlon,
+                        log[i0 + I_VN] * FT,
+                        log[i0 + I_VE] * FT,
+                    )
                 )
-            )
+            else:
+                lat_e, lon_e, h_e, vn_e, ve_e = est
+                set_roll(
+                    bank_command((lat_e - lat0) * mperlat, (lon_e - lon0) * mperlon, vn_e, ve_e)
+                )
+                h_cmd[1] = log[i0 + I_ALT] * FT - h_e
+                set_h_cmd(h_cmd[0] + h_cmd[1])
         if k == ev_k:
             step_with_events(k)
             ev_k = interval_of(ev_i)
@@ -407,7 +537,7 @@ def fly(
             run()
         i0 += ncol
         record_all(i0 * 8)
-        wind_add(cur_wind)
+        wind_rows[k] = cur_wind
         h_agl_ft = log[i0 + I_ALT] - terrain_ft
         if not h_agl_ft > h_floor:  # also catches NaN
             status = "nan" if math.isnan(h_agl_ft) else "crashed"
@@ -418,54 +548,10 @@ def fly(
 
     nrow = i0 // ncol + 1
     log.release()
-    A = np.frombuffer(log_bytes, count=nrow * ncol).reshape(nrow, ncol).T  # one row per property
-    # the Truth as one float64 block, one row per column in contract order, filled in place
-    M = np.empty((len(COLUMNS), nrow))
-    col = dict(zip(COLUMNS, M, strict=True))
-    col["t"][:] = np.arange(nrow) * dt_log
-    for j, ((_, scale), name) in enumerate(zip(_LOG, _LOG_NAMES, strict=True)):
-        np.multiply(A[nsub + j], scale, out=col[name])
-    np.multiply(A[I_ALT] - terrain_ft, FT, out=col["h_agl"])
-    # per-step samples in time order: log-instant samples interleaved with the sub-steps
-    S = np.empty((nsub, (nrow - 1) * sub + 1))
-    S[:, ::sub] = A[:nsub]
-    if sub > 1 and nrow > 1:
-        B = np.frombuffer(sub_bytes, count=(nrow - 1) * (sub - 1) * nsub)
-        B = B.reshape(nrow - 1, sub - 1, nsub)
-        for j in range(1, sub):
-            S[:, j::sub] = B[:, j - 1].T
-    S[:3] *= LBF / mass
-    # log-instant samples of specific force and inertial rates
-    for i, c in enumerate(("fx", "fy", "fz", "p_i", "q_i", "r_i")):
-        col[c][:] = S[i, ::sub]
-    # increments over each log interval from the per-step samples: Δv the trapezoid, Δθ the
-    # angle pieces ω_j·dt (ω at the start of each step, as JSBSim's Buss1/Euler integrators)
-    trap = 0.5 * dt_sim * (S[:3, 1:] + S[:3, :-1])
-    ang = dt_sim * S[3:, :-1]
-    for c in ("dvx", "dvy", "dvz", "dthx", "dthy", "dthz"):
-        col[c][0] = 0.0
-    if nrow > 1:
-        dv = trap.reshape(3, nrow - 1, sub)
-        acc = dv[:, :, 0].copy()
-        for j in range(1, sub):
-            acc += dv[:, :, j]
-        for i, c in enumerate(("dvx", "dvy", "dvz")):
-            col[c][1:] = acc[i]
-        # Δθ: rotation vector of the interval, the sub-step pieces composed with the coning
-        # term (Bortz; Groves 2013 eq. 5.97): rv ← rv + b + ½ rv × b
-        pieces = ang.reshape(3, nrow - 1, sub)
-        r0, r1, r2 = (pieces[i, :, 0].copy() for i in range(3))
-        for j in range(1, sub):
-            b0, b1, b2 = pieces[0, :, j], pieces[1, :, j], pieces[2, :, j]
-            c0, c1, c2 = r1 * b2 - r2 * b1, r2 * b0 - r0 * b2, r0 * b1 - r1 * b0
-            r0, r1, r2 = r0 + b0 + 0.5 * c0, r1 + b1 + 0.5 * c1, r2 + b2 + 0.5 * c2
-        col["dthx"][1:], col["dthy"][1:], col["dthz"][1:] = r0, r1, r2
-    W = np.frombuffer(wind_buf).reshape(nrow, 3)
-    col["wn"][:], col["we"][:], col["wd"][:] = W[:, 0], W[:, 1], W[:, 2]
-    # turbulence rates applied during (t_k-1, t_k] were written at row k-1
-    for i, c in enumerate(("p_turb", "q_turb", "r_turb")):
-        col[c][0] = 0.0
-        col[c][1:] = wind.turb[: nrow - 1, 3 + i] if wind.turb is not None else 0.0
+    rows.fill(nrow - 1)
+    if navigator is not None:
+        navigator.finish(rows.cols, nrow - 1)
+    M = rows.M[:, :nrow]
     df = pd.DataFrame(M.T, columns=list(COLUMNS), copy=False)
     meta = {
         "dt": dt_log,

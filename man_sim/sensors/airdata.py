@@ -32,8 +32,8 @@ import numpy as np
 
 from man_sim.core.units import G0
 from man_sim.sensors.config import BaroConfig, PitotConfig, VaneConfig
-from man_sim.sensors.noise import first_order_lag, random_walk
-from man_sim.sensors.sampling import interp, sample_times
+from man_sim.sensors.noise import FirstOrderLag, random_walk
+from man_sim.sensors.sampling import Schedule
 
 ISA_T0 = 288.15  # K
 ISA_L = 0.0065  # K/m
@@ -53,33 +53,72 @@ def isa_pressure(h: np.ndarray) -> np.ndarray:
     return ISA_P0 * (1.0 - ISA_L * np.asarray(h, float) / ISA_T0) ** (1.0 / _EXP)
 
 
+class PitotStream:
+    """The pitot made as the truth arrives: (1 + sf)·lag_τ(V) + bias + σ w, the lag at the log
+    rate ``dt`` carried between blocks, then sampled at ``cfg.rate`` (:meth:`advance`)."""
+
+    def __init__(self, t: np.ndarray, dt: float, cfg: PitotConfig, gen: np.random.Generator):
+        self.cfg, self.sch = cfg, Schedule(t, cfg.rate)
+        self._w = gen.standard_normal(self.sch.ts.size)
+        self._lag, self._lagged, self._k = FirstOrderLag(cfg.tau, dt), np.empty(len(t)), -1
+
+    def advance(self, tas: np.ndarray, k_valid: int):
+        """(ts, V_m) of the samples that rows up to ``k_valid`` of ``tas`` (m/s) complete, or
+        None."""
+        rows = slice(self._k + 1, k_valid + 1)
+        self._lagged[rows] = self._lag.push(tas[rows])
+        self._k = k_valid
+        s = self.sch.due(k_valid)
+        if s is None:
+            return None
+        c = self.cfg
+        return self.sch.ts[s], (1.0 + c.scale_factor) * self.sch.at(s, self._lagged) + c.bias + (
+            c.sigma * self._w[s]
+        )
+
+
 def pitot(t: np.ndarray, tas: np.ndarray, dt: float, cfg: PitotConfig, gen: np.random.Generator):
     """Airspeed samples (ts, tas_m), m/s: (1 + sf) * lag_tau(tas) + bias + N(0, sigma^2).
 
     The first-order lag (a pneumatic line / filter, time constant tau s) runs on the truth at
-    the log rate ``dt`` (exact ZOH discretisation), then is sampled at ``cfg.rate``.
+    the log rate ``dt`` (exact ZOH discretisation), then is sampled at ``cfg.rate``
+    (:class:`PitotStream` over the whole flight).
     """
-    ts = sample_times(t, cfg.rate)
-    lagged = interp(ts, t, first_order_lag(np.asarray(tas, float), cfg.tau, dt))
-    w = gen.standard_normal(ts.size)
-    return ts, (1.0 + cfg.scale_factor) * lagged + cfg.bias + cfg.sigma * w
+    out = PitotStream(t, dt, cfg, gen).advance(np.asarray(tas, float), len(t) - 1)
+    return out if out is not None else (np.zeros(0), np.zeros(0))
+
+
+class VaneStream:
+    """The vanes made as the truth arrives: (1 + upwash) angle + misalignment + bias + σ w."""
+
+    def __init__(self, t: np.ndarray, cfg: VaneConfig, gen: np.random.Generator):
+        self.cfg, self.sch = cfg, Schedule(t, cfg.rate)
+        self._w = gen.standard_normal((self.sch.ts.size, 2))
+
+    def advance(self, alpha: np.ndarray, beta: np.ndarray, k_valid: int):
+        """(ts, α_m, β_m) of the samples that rows up to ``k_valid`` complete, or None."""
+        s = self.sch.due(k_valid)
+        if s is None:
+            return None
+        out = []
+        for k, (x, spec) in enumerate(((alpha, self.cfg.alpha), (beta, self.cfg.beta))):
+            off = np.deg2rad(spec.misalignment_deg + spec.bias_deg)
+            x = self.sch.at(s, x)
+            if spec.upwash != 0.0:
+                x = (1.0 + spec.upwash) * x
+            out.append(x + off + np.deg2rad(spec.sigma_deg) * self._w[s, k])
+        return self.sch.ts[s], out[0], out[1]
 
 
 def vanes(
     t: np.ndarray, alpha: np.ndarray, beta: np.ndarray, cfg: VaneConfig, gen: np.random.Generator
 ):
     """Vane samples (ts, alpha_m, beta_m), rad:
-    (1 + upwash) angle + misalignment + bias + N(0, sigma^2)."""
-    ts = sample_times(t, cfg.rate)
-    w = gen.standard_normal((ts.size, 2))
-    out = []
-    for k, (x, spec) in enumerate(((alpha, cfg.alpha), (beta, cfg.beta))):
-        off = np.deg2rad(spec.misalignment_deg + spec.bias_deg)
-        x = interp(ts, t, np.asarray(x, float))
-        if spec.upwash != 0.0:
-            x = (1.0 + spec.upwash) * x
-        out.append(x + off + np.deg2rad(spec.sigma_deg) * w[:, k])
-    return ts, out[0], out[1]
+    (1 + upwash) angle + misalignment + bias + N(0, sigma^2) (:class:`VaneStream` over the whole
+    flight)."""
+    a, b = np.asarray(alpha, float), np.asarray(beta, float)
+    out = VaneStream(t, cfg, gen).advance(a, b, len(t) - 1)
+    return out if out is not None else (np.zeros(0),) * 3
 
 
 def pitot_calibration(cfg: PitotConfig, gen: np.random.Generator | None) -> PitotConfig:
@@ -136,6 +175,42 @@ def baro_calibration(cfg: BaroConfig, gen: np.random.Generator | None) -> BaroCo
     return cfg.model_copy(update=dict(static_error=k, static_error_sigma=0.0))
 
 
+class BaroStream:
+    """The altimeter made as the truth arrives (:func:`baro`): the reference at t0 and the
+    drift are made at the start, the pressure altitude per block."""
+
+    def __init__(
+        self, t: np.ndarray, p0: float, h0: float, cfg: BaroConfig, gen: np.random.Generator
+    ):
+        self.cfg, self.sch = cfg, Schedule(t, cfg.rate)
+        w = gen.standard_normal((2, self.sch.ts.size))
+        drift = random_walk(w[0], cfg.drift_rw, 1.0 / cfg.rate)
+        self._drift = drift - drift[0] if len(drift) else drift
+        self._noise = cfg.sigma * w[1]
+        self._ref = (isa_pressure_altitude(p0), float(h0)) if cfg.reference == "t0" else None
+
+    def advance(self, p_port: np.ndarray, k_valid: int):
+        """(ts, h_baro) of the samples that rows up to ``k_valid`` of the port pressure
+        ``p_port`` (Pa) complete, or None."""
+        s = self.sch.due(k_valid)
+        if s is None:
+            return None
+        hp = isa_pressure_altitude(self.sch.at(s, p_port))
+        if self._ref is not None:
+            hp = hp - self._ref[0] + self._ref[1]
+        return self.sch.ts[s], hp + self.cfg.bias + self._drift[s] + self._noise[s]
+
+
+def port_pressure(p_static: np.ndarray, cfg: BaroConfig, qbar: np.ndarray | None) -> np.ndarray:
+    """The pressure at the static port, Pa: p + k q̄ (k = ``cfg.static_error``)."""
+    p_port = np.asarray(p_static, float)
+    if cfg.static_error:
+        if qbar is None:
+            raise ValueError("a static-source position error needs the dynamic pressure")
+        p_port = p_port + cfg.static_error * np.asarray(qbar, float)
+    return p_port
+
+
 def baro(
     t: np.ndarray,
     p_static: np.ndarray,
@@ -150,17 +225,9 @@ def baro(
     the dynamic pressure, needed when the static source has a position error: the port reads
     p + k q̄ (:class:`~man_sim.sensors.config.BaroConfig`; the altimeter is set at t0 against the
     true p(t0), as on the ground before take-off, so the error is k q̄ all flight).
+    :class:`BaroStream` over the whole flight.
     """
-    ts = sample_times(t, cfg.rate)
-    p_port = np.asarray(p_static, float)
-    if cfg.static_error:
-        if qbar is None:
-            raise ValueError("a static-source position error needs the dynamic pressure")
-        p_port = p_port + cfg.static_error * np.asarray(qbar, float)
-    hp = isa_pressure_altitude(interp(ts, t, p_port))
-    if cfg.reference == "t0":
-        hp = hp - isa_pressure_altitude(p_static[0]) + float(h[0])
-    w = gen.standard_normal((2, ts.size))
-    drift = random_walk(w[0], cfg.drift_rw, 1.0 / cfg.rate)
-    drift = drift - drift[0]
-    return ts, hp + cfg.bias + drift + cfg.sigma * w[1]
+    p_static = np.asarray(p_static, float)
+    st = BaroStream(t, float(p_static[0]), float(h[0]), cfg, gen)
+    out = st.advance(port_pressure(p_static, cfg, qbar), len(t) - 1)
+    return out if out is not None else (np.zeros(0), np.zeros(0))

@@ -47,6 +47,54 @@ class TriadErrors:
     matrix: np.ndarray  # (3, 3) M: scale factors on the diagonal, misalignments off it
 
 
+class TriadStream:
+    """One triad's errors for ``n`` intervals of ``dt`` s, drawn at once (the draw order of
+    :func:`corrupt_increments`), applied to the true increments as they arrive (:meth:`apply`).
+
+    What does not depend on the truth (biases, noise) is made here; the scale-factor and
+    misalignment product is written out per axis, ``Σ_j x_j M_ij``, so a block of rows rounds
+    as the whole run does; quantisation carries its running sum between blocks."""
+
+    def __init__(self, n: int, dt: float, spec: SensorSpec, gen: np.random.Generator):
+        b_to = spec.turn_on_bias * gen.standard_normal(3)
+        sf = spec.scale_factor * gen.standard_normal(3)
+        mis = spec.misalignment * gen.standard_normal(6)
+        w_gm = gen.standard_normal((n, 3))
+        w_white = gen.standard_normal((n, 3))
+        w_rrw = gen.standard_normal((n, 3))
+        m = np.diag(sf)
+        for (i, j), v in zip(_OFFDIAG, mis, strict=True):
+            m[i, j] = v
+        bias = b_to + gauss_markov(w_gm, spec.gm_sigma, spec.bias_tau, dt)
+        bias = bias + random_walk(w_rrw, spec.rrw, dt)
+        self.errors = TriadErrors(b_to, m)
+        self._bias_dt = bias * dt
+        self._white = (spec.white * np.sqrt(dt)) * w_white
+        self._q = spec.quantization
+        self._sum = np.zeros((1, 3))  # running sum of the unquantised outputs
+        self._cum = np.zeros((1, 3))  # its last quantised value
+        self.i = 0  #: intervals applied so far
+
+    def apply(self, true_inc: np.ndarray) -> np.ndarray:
+        """Measured increments (k, 3) of the next k intervals from their true increments."""
+        x = np.asarray(true_inc, dtype=np.float64)
+        i0, i1 = self.i, self.i + len(x)
+        if i1 > len(self._bias_dt):
+            raise ValueError(f"interval {i1} is past the {len(self._bias_dt)} drawn")
+        m = self.errors.matrix
+        mx = x[:, :1] * m[:, 0] + x[:, 1:2] * m[:, 1] + x[:, 2:] * m[:, 2]  # (M x)_i per row
+        out = x + mx + self._bias_dt[i0:i1] + self._white[i0:i1]
+        if self._q > 0.0:
+            q = self._q
+            run = np.cumsum(np.vstack([self._sum, out]), axis=0)[1:]
+            cum = np.round(run / q) * q
+            out = np.diff(np.vstack([self._cum, cum]), axis=0)
+            if len(cum):
+                self._sum, self._cum = run[-1:], cum[-1:]
+        self.i = i1
+        return out
+
+
 def corrupt_increments(
     true_inc: np.ndarray, dt: float, spec: SensorSpec, gen: np.random.Generator
 ) -> tuple[np.ndarray, TriadErrors]:
@@ -54,29 +102,11 @@ def corrupt_increments(
 
     Units follow the triad: rad (gyro) or m/s (accelerometer). Draw order (fixed): turn-on
     bias (3), scale factors (3), misalignments (6), then (n, 3) each of Gauss-Markov, white
-    and rate-random-walk normals.
+    and rate-random-walk normals (:class:`TriadStream` over the whole series).
     """
     true_inc = np.asarray(true_inc, dtype=np.float64)
-    n = true_inc.shape[0]
-    b_to = spec.turn_on_bias * gen.standard_normal(3)
-    sf = spec.scale_factor * gen.standard_normal(3)
-    mis = spec.misalignment * gen.standard_normal(6)
-    w_gm = gen.standard_normal((n, 3))
-    w_white = gen.standard_normal((n, 3))
-    w_rrw = gen.standard_normal((n, 3))
-
-    m = np.diag(sf)
-    for (i, j), v in zip(_OFFDIAG, mis, strict=True):
-        m[i, j] = v
-
-    bias = b_to + gauss_markov(w_gm, spec.gm_sigma, spec.bias_tau, dt)
-    bias = bias + random_walk(w_rrw, spec.rrw, dt)
-    out = true_inc + true_inc @ m.T + bias * dt + (spec.white * np.sqrt(dt)) * w_white
-    if spec.quantization > 0.0:
-        q = spec.quantization
-        cum = np.round(np.cumsum(out, axis=0) / q) * q
-        out = np.diff(cum, axis=0, prepend=np.zeros((1, 3)))
-    return out, TriadErrors(b_to, m)
+    tri = TriadStream(true_inc.shape[0], dt, spec, gen)
+    return tri.apply(true_inc), tri.errors
 
 
 def imu_divisor(dt_log: float, rate: float | None, source: str = "<config>") -> int:
@@ -96,13 +126,12 @@ def imu_divisor(dt_log: float, rate: float | None, source: str = "<config>") -> 
     return m
 
 
-def sum_increments(inc: np.ndarray, m: int) -> np.ndarray:
-    """Sum truth increments (rows 1.. of a (n, 3) array; row 0 is zero) over groups of m."""
-    body = inc[1:]
-    k = body.shape[0] // m
+def group_sums(rows: np.ndarray, m: int) -> np.ndarray:
+    """Sums of consecutive groups of ``m`` rows (a whole number of them), each on its own: a
+    block of groups gives the sums the whole series gives."""
     if m == 1:
-        return body[:k].copy()
-    return body[: k * m].reshape(k, m, 3).sum(axis=1)
+        return np.array(rows, dtype=float, copy=True)
+    return rows.reshape(-1, m, 3).sum(axis=1)
 
 
 @dataclass
@@ -134,23 +163,50 @@ def simulate_imu(
     return ImuOutput(np.asarray(t, float), dth, dv, dth / dt, dv / dt, dt, gerr, aerr)
 
 
-def imu_from_truth(
-    t: np.ndarray,
-    dtheta_log: np.ndarray,
-    dv_log: np.ndarray,
-    dt_log: float,
-    grade: ImuGrade,
-    seed: int | np.random.SeedSequence,
-    rate: float | None = None,
-    source: str = "<config>",
-) -> ImuOutput:
-    """IMU at ``rate`` Hz (default: the log rate) from truth log-rate increment columns.
+def imu_from_truth(t, dtheta_log, dv_log, dt_log, grade, seed, rate=None, source="<config>"):
+    """IMU at ``rate`` Hz (default: the log rate) from truth log-rate increment columns
+    (:class:`ImuStream`'s arguments; over the whole flight at once): an :class:`ImuOutput`.
 
     Sample k (k = 1, 2, ...) covers truth rows (k-1)m+1 .. km and is tagged t[km].
     """
-    m = imu_divisor(dt_log, rate, source)
-    dth = sum_increments(np.asarray(dtheta_log, float), m)
-    dv = sum_increments(np.asarray(dv_log, float), m)
-    k = dth.shape[0]
-    tt = np.asarray(t, float)[m : k * m + 1 : m]
-    return simulate_imu(tt, dth, dv, m * dt_log, grade, seed)
+    st = ImuStream(t, dt_log, grade, seed, rate, source)
+    made = st.advance(np.asarray(dtheta_log, float), np.asarray(dv_log, float), len(t) - 1)
+    tt, dth, dv = made if made is not None else (np.zeros(0), np.zeros((0, 3)), np.zeros((0, 3)))
+    return ImuOutput(tt, dth, dv, dth / st.dt, dv / st.dt, st.dt, st.gyro.errors, st.accel.errors)
+
+
+class ImuStream:
+    """The IMU of one run made as the truth arrives: sample j (j = 1, 2, …) sums the truth
+    log rows (j−1)m+1 … jm (:func:`imu_divisor`) and is made once row jm exists
+    (:meth:`advance`). Over the whole flight at once it is :func:`imu_from_truth`."""
+
+    def __init__(
+        self,
+        t: np.ndarray,
+        dt_log: float,
+        grade: ImuGrade,
+        seed: int | np.random.SeedSequence,
+        rate: float | None = None,
+        source: str = "<config>",
+    ):
+        self.m = m = imu_divisor(dt_log, rate, source)
+        k = (len(t) - 1) // m
+        self.t = np.asarray(t, float)[m : k * m + 1 : m]
+        self.dt = m * dt_log
+        self.gyro = TriadStream(k, self.dt, grade.gyro, rng(seed, "imu", "gyro"))
+        self.accel = TriadStream(k, self.dt, grade.accel, rng(seed, "imu", "accel"))
+        self.j = 0  #: samples made so far
+
+    def advance(self, dtheta_log: np.ndarray, dv_log: np.ndarray, k_valid: int):
+        """The samples that log rows up to ``k_valid`` complete, from the log-rate increment
+        columns ``dtheta_log``, ``dv_log`` (row-indexed, valid up to ``k_valid``): (t, Δθ, Δv)
+        of the new samples, or None."""
+        j1 = min(k_valid // self.m, len(self.t))
+        if j1 <= self.j:
+            return None
+        rows = slice(self.j * self.m + 1, j1 * self.m + 1)
+        dth = self.gyro.apply(group_sums(np.asarray(dtheta_log[rows], float), self.m))
+        dv = self.accel.apply(group_sums(np.asarray(dv_log[rows], float), self.m))
+        t = self.t[self.j : j1]
+        self.j = j1
+        return t, dth, dv

@@ -22,7 +22,7 @@ import numpy as np
 from man_sim.core.attitude import euler_to_dcm_batch
 from man_sim.sensors import wmm
 from man_sim.sensors.config import MagConfig
-from man_sim.sensors.sampling import interp, sample_times
+from man_sim.sensors.sampling import Schedule, Unwrap
 
 
 @dataclass(frozen=True)
@@ -90,6 +90,57 @@ def dcm_nb(roll: np.ndarray, pitch: np.ndarray, yaw: np.ndarray) -> np.ndarray:
     return np.ascontiguousarray(euler_to_dcm_batch(roll, pitch, yaw).swapaxes(-1, -2))
 
 
+class MagStream:
+    """The magnetometer made as the truth arrives (the module's equation): the noise drawn at
+    the start, roll and yaw unwrapped across blocks (:class:`~man_sim.sensors.sampling.Unwrap`)
+    before they are interpolated, the soft-iron product written out per axis so a block rounds
+    as the whole flight does."""
+
+    def __init__(
+        self,
+        t: np.ndarray,
+        cfg: MagConfig,
+        gen: np.random.Generator,
+        cal: MagCalibration | None = None,
+        field_err: tuple[float, float] = (0.0, 0.0),
+    ):
+        if cfg.field_ned == "wmm":
+            raise ValueError(
+                "sensors.mag.field_ned: wmm must be resolved at the site first (site_field)"
+            )
+        self.cfg, self.sch = cfg, Schedule(t, cfg.rate)
+        self.cal = cal if cal is not None else calibration(cfg, None)
+        m_n = np.asarray(cfg.field_ned, float)
+        self._m_n = wmm.rotated(m_n, *field_err) if field_err != (0.0, 0.0) else m_n
+        self._w = gen.standard_normal((self.sch.ts.size, 3))
+        self._roll, self._yaw = np.empty(len(t)), np.empty(len(t))
+        self._unwrap, self._k = (Unwrap(), Unwrap()), -1
+
+    def advance(self, roll, pitch, yaw, throttle, k_valid: int):
+        """(ts, m_b (k, 3) nT) of the samples that rows up to ``k_valid`` of the truth Euler
+        angles (rad) and ``throttle`` (0..1; may be None without a throttle term) complete, or
+        None."""
+        rows = slice(self._k + 1, k_valid + 1)
+        self._roll[rows] = self._unwrap[0].push(roll[rows])
+        self._yaw[rows] = self._unwrap[1].push(yaw[rows])
+        self._k = k_valid
+        s = self.sch.due(k_valid)
+        if s is None:
+            return None
+        at, cal = self.sch.at, self.cal
+        mb = np.einsum(
+            "nij,j->ni", dcm_nb(at(s, self._roll), at(s, pitch), at(s, self._yaw)), self._m_n
+        )
+        if cal.soft_iron.any():
+            S = cal.soft_iron
+            mb = mb + (mb[:, :1] * S[:, 0] + mb[:, 1:2] * S[:, 1] + mb[:, 2:] * S[:, 2])
+        if cal.throttle.any():
+            if throttle is None:
+                raise ValueError("a magnetometer throttle interference needs the throttle")
+            mb = mb + np.outer(at(s, throttle), cal.throttle)
+        return self.sch.ts[s], mb + cal.bias + self.cfg.sigma * self._w[s]
+
+
 def magnetometer(
     t,
     roll,
@@ -104,25 +155,10 @@ def magnetometer(
     """Samples (ts, m_b (n, 3) nT) of the module's equation. ``throttle`` (0..1, on ``t``) is
     needed when the residual has a throttle term; ``cal`` defaults to the configured values
     (:func:`calibration` without a draw); ``field_err`` (ΔD, ΔI) rad turns the Earth field the
-    compass sees away from ``cfg.field_ned`` (:func:`field_error`)."""
-    cal = cal if cal is not None else calibration(cfg, None)
-    if cfg.field_ned == "wmm":
-        raise ValueError(
-            "sensors.mag.field_ned: wmm must be resolved at the site first (site_field)"
-        )
-    ts = sample_times(t, cfg.rate)
-    r = interp(ts, t, np.unwrap(np.asarray(roll, float)))
-    p = interp(ts, t, np.asarray(pitch, float))
-    y = interp(ts, t, np.unwrap(np.asarray(yaw, float)))
-    m_n = np.asarray(cfg.field_ned, float)
-    if field_err != (0.0, 0.0):
-        m_n = wmm.rotated(m_n, *field_err)
-    mb = np.einsum("nij,j->ni", dcm_nb(r, p, y), m_n)
-    if cal.soft_iron.any():
-        mb = mb + mb @ cal.soft_iron.T
-    if cal.throttle.any():
-        if throttle is None:
-            raise ValueError("a magnetometer throttle interference needs the throttle")
-        mb = mb + np.outer(interp(ts, t, np.asarray(throttle, float)), cal.throttle)
-    w = gen.standard_normal((ts.size, 3))
-    return ts, mb + cal.bias + cfg.sigma * w
+    compass sees away from ``cfg.field_ned`` (:func:`field_error`). :class:`MagStream` over the
+    whole flight."""
+    st = MagStream(t, cfg, gen, cal, field_err)
+    cols = [np.asarray(x, float) for x in (roll, pitch, yaw)]
+    thr = None if throttle is None else np.asarray(throttle, float)
+    out = st.advance(*cols, thr, len(t) - 1)
+    return out if out is not None else (np.zeros(0), np.zeros((0, 3)))

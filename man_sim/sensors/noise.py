@@ -38,10 +38,29 @@ def random_walk(w: np.ndarray, density: float, dt: float) -> np.ndarray:
     return np.cumsum(w * (density * np.sqrt(dt)), axis=0)
 
 
+class FirstOrderLag:
+    """Exact ZOH discretisation of tau dy/dt = x - y, started in steady state y_0 = x_0, fed in
+    blocks: :meth:`push` carries the filter state, so any split of a series gives the one-block
+    output bit for bit (``scipy.signal.lfilter`` with its final state as the next initial one).
+    """
+
+    def __init__(self, tau: float, dt: float):
+        self.a = float(np.exp(-dt / tau)) if tau > 0.0 else None
+        self._zi: np.ndarray | None = None
+
+    def push(self, x: np.ndarray) -> np.ndarray:
+        """The lag's output over the next samples ``x`` (1-D)."""
+        x = np.asarray(x, dtype=float)
+        if self.a is None or len(x) == 0:
+            return np.array(x, dtype=float, copy=True)
+        a = self.a
+        if self._zi is None:
+            self._zi = np.array([a * x[0]])
+        y, self._zi = lfilter([1.0 - a], [1.0, -a], x, zi=self._zi)
+        return y
+
+
 def first_order_lag(x: np.ndarray, tau: float, dt: float) -> np.ndarray:
-    """Exact ZOH discretisation of tau dy/dt = x - y, started in steady state y_0 = x_0."""
-    if tau <= 0.0:
-        return np.array(x, dtype=float, copy=True)
-    a = float(np.exp(-dt / tau))
-    y, _ = lfilter([1.0 - a], [1.0, -a], x, zi=[a * x[0]])
-    return y
+    """Exact ZOH discretisation of tau dy/dt = x - y, started in steady state y_0 = x_0
+    (:class:`FirstOrderLag` over the whole series)."""
+    return FirstOrderLag(tau, dt).push(x)
