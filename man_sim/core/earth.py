@@ -33,6 +33,7 @@ import math
 import numpy as np
 from numba import njit
 
+from man_sim.core.attitude import wrap_pi
 from man_sim.core.jit import inlined, inner
 from man_sim.core.units import FT
 
@@ -191,6 +192,21 @@ def radii(lat):
     d = 1.0 - E2 * s * s
     re = R0 / np.sqrt(d)
     return re * (1.0 - E2) / d, re
+
+
+def local_ne(lat, lon, lat0: float, lon0: float, h0: float = 0.0):
+    """(north, east) (m) of geodetic ``lat``, ``lon`` (rad, scalars or arrays) in the local
+    frame about the origin ``lat0``, ``lon0`` (rad) at height ``h0`` (m): the flat-Earth map the
+    flight's guidance flies in (:mod:`man_sim.flight.sortie`, the site origin at its elevation),
+
+        n = (lat − lat0)·(R_N(lat0) + h0),   e = wrap(lon − lon0)·(R_E(lat0) + h0)·cos lat0,
+
+    R_N, R_E of :func:`radii` (thesis eq. 2.33-2.34), wrap of
+    :func:`~man_sim.core.attitude.wrap_pi`. A map for a few kilometres about a field: its
+    distortion grows as the square of the distance from the origin."""
+    rn0, re0 = radii(lat0)
+    n = (np.asarray(lat) - lat0) * (rn0 + h0)
+    return n, wrap_pi(np.asarray(lon) - lon0) * (re0 + h0) * math.cos(lat0)
 
 
 def skew(w) -> np.ndarray:

@@ -5,7 +5,8 @@ The inner loops (roll, pitch, altitude, airspeed holds and the yaw damper) run i
 guidance rate and writes their set-points: the bank command from the course error
 (φ_c = k_χ·(χ_c − χ) + atan(V²/(g R)) on arcs, Beard & McLain 2012 eq. 6.12 and 10.13), and
 the pilot script's commands, which are compiled once into a time-ordered list of property
-writes executed at the exact simulation step they fall on.
+writes executed at the exact simulation step they fall on. The script's ``rtl`` command switches
+the course guidance from the scenario path to an endless orbit about home (the site origin).
 """
 
 from __future__ import annotations
@@ -14,11 +15,12 @@ import math
 from dataclasses import dataclass
 
 from man_sim.flight.paths import Follower, build
-from man_sim.flight.scenario import Scenario
+from man_sim.flight.scenario import GroundPath, PilotCmd, Scenario
 
 G0 = 9.80665
 NORM = 1.0 / math.radians(25.0)
 _TWO_PI = 2 * math.pi  # surface angle (rad) -> normalised command (±25 deg travel)
+RTL_RADIUS_M = PilotCmd.model_fields["radius_m"].default  # the home orbit's radius until told (m)
 
 
 @dataclass(order=True, frozen=True)
@@ -34,7 +36,8 @@ def compile_script(sc: Scenario) -> list[Event]:
     """Turn the pilot commands into property writes at simulation steps (sorted).
 
     Mode properties: ``man/mode/bank`` (1: the script holds the bank in ``man/mode/bank-rad``),
-    ``man/mode/heading`` (1: hold course ``man/mode/heading-rad``), handled by :class:`Guidance`.
+    ``man/mode/heading`` (1: hold course ``man/mode/heading-rad``), ``man/mode/rtl`` (1: orbit
+    home clockwise at the radius ``man/mode/rtl-radius-m``, m), handled by :class:`Guidance`.
     """
     hz = sc.sim_rate_hz
     ev: list[Event] = []
@@ -54,6 +57,9 @@ def compile_script(sc: Scenario) -> list[Event]:
             at(c.t, "man/mode/heading", 1)
             if end is not None:
                 at(end, "man/mode/heading", 0)
+        elif c.cmd == "rtl":
+            at(c.t, "man/mode/rtl-radius-m", c.radius_m)
+            at(c.t, "man/mode/rtl", 1)
         elif c.cmd == "pitch":
             at(c.t, "ap/pitch-cmd-rad", math.radians(c.deg))
             at(c.t, "ap/alt-hold", 0)
@@ -86,13 +92,21 @@ def compile_script(sc: Scenario) -> list[Event]:
 
 
 class Guidance:
-    """Course guidance along the scenario path, overridable by the script's bank/heading modes."""
+    """Course guidance along the scenario path, overridable by the script's bank/heading modes.
+
+    The script's RTL mode replaces the path for good by a clockwise orbit of radius R about home
+    (north 0, east 0: an :class:`~man_sim.flight.paths.Arc` of endless sweep), flown by the same
+    vector field with the same gains: far from the circle its commanded course points home
+    (χ_c = γ + λ(π/2 + atan(k (d − R)/R)) → γ + λπ as d ≫ R, γ the aircraft's bearing from home,
+    d its distance; Beard & McLain 2012 eq. 10.13). A bank or heading hold active
+    at the RTL keeps priority until its own end, as it does over the path.
+    """
 
     def __init__(self, sc: Scenario):
         ap = sc.autopilot
-        self.follower = Follower(
-            build(sc.path), ap.path_gain, ap.orbit_gain, math.radians(ap.chi_inf_deg)
-        )
+        self._gains = (ap.path_gain, ap.orbit_gain, math.radians(ap.chi_inf_deg))
+        self.follower = Follower(build(sc.path), *self._gains)
+        self.home_follower: Follower | None = None  # the RTL orbit's, once commanded
         self.course = self.follower.course
         self.k_chi = ap.course_gain
         self.max_bank = math.radians(ap.max_bank_deg)
@@ -101,6 +115,8 @@ class Guidance:
             "man/mode/bank-rad": 0.0,
             "man/mode/heading": 0.0,
             "man/mode/heading-rad": 0.0,
+            "man/mode/rtl": 0.0,
+            "man/mode/rtl-radius-m": RTL_RADIUS_M,
         }
         self._bank_hold = self._heading_hold = 0.0  # modes["man/mode/bank"], [".../heading"]
 
@@ -111,6 +127,24 @@ class Guidance:
         self.modes[prop] = value
         self._bank_hold = self.modes["man/mode/bank"]
         self._heading_hold = self.modes["man/mode/heading"]
+        if prop.startswith("man/mode/rtl"):
+            self._route()
+
+    def _route(self) -> None:
+        """Point :attr:`course` at the scenario path, or (RTL on) at a fresh orbit about home of
+        the radius now in ``man/mode/rtl-radius-m``."""
+        if self.modes["man/mode/rtl"]:
+            home = GroundPath(
+                type="orbit",
+                center_north_m=0.0,
+                center_east_m=0.0,
+                radius_m=self.modes["man/mode/rtl-radius-m"],
+                direction="cw",
+            )
+            self.home_follower = Follower(build(home), *self._gains)
+            self.course = self.home_follower.course
+        else:
+            self.course = self.follower.course
 
     def bank_command(self, n: float, e: float, vn: float, ve: float) -> float:
         """Bank command (rad) from position (m, local NE) and ground velocity (m/s), limited

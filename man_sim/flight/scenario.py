@@ -96,7 +96,10 @@ class PilotCmd(Strict):
     ``rudder_3211`` (the 3-2-1-1 input of Klein & Morelli 2006 §9.2: +``deg``, −``deg``,
     +``deg``, −``deg`` for 3, 2, 1 and 1 steps of ``period``/7 s), ``throttle_step`` (add ``delta``
     for ``duration`` s; 0 = until the end), ``altitude`` (new hold ``value`` m AGL),
-    ``airspeed`` (new hold ``value`` m/s), ``heading`` (hold ``deg`` course for ``duration``).
+    ``airspeed`` (new hold ``value`` m/s), ``heading`` (hold ``deg`` course for ``duration``),
+    ``rtl`` (return to launch: leave the scenario path for good and orbit home, the site origin
+    north 0, east 0, clockwise at ``radius_m`` m for the rest of the sortie; the orbit's vector
+    field flies the aircraft there from wherever it is, ArduPlane's RTL with its loiter).
     """
 
     t: NonNeg
@@ -113,12 +116,14 @@ class PilotCmd(Strict):
         "altitude",
         "airspeed",
         "heading",
+        "rtl",
     ]
     deg: float = 0.0
     duration: NonNeg = 0.0
     period: Pos = 2.0
     delta: float = 0.0
     value: float = 0.0
+    radius_m: Annotated[float, Field(ge=40)] = 150.0
 
 
 class Steady(Strict):
@@ -183,6 +188,16 @@ class Gps(Strict):
     outage_start_s: NonNeg | None = None
 
 
+class GuidanceSource(Strict):
+    """What the guidance and the altitude hold fly on: ``truth`` (JSBSim's state, the default)
+    or ``nav``, the estimate of the registry filter ``arch`` (a strapdown-formulation name; none:
+    the run's own architecture), made online from the sensors as the sortie is flown
+    (:mod:`man_sim.study.in_loop`). The inner loops (attitude, airspeed) fly on the truth."""
+
+    source: Literal["truth", "nav"] = "truth"
+    arch: str | None = None
+
+
 class Scenario(Strict):
     name: str
     description: str = ""
@@ -197,6 +212,7 @@ class Scenario(Strict):
     pilot: list[PilotCmd] = Field(default_factory=list)
     wind: Wind = Wind()
     gps: Gps = Gps()
+    guidance: GuidanceSource = GuidanceSource()
 
     @model_validator(mode="after")
     def _rates(self):

@@ -64,9 +64,9 @@ def start_state(
     ``t``, ``dv``, ``dth``: the filter-rate increments (row k over (t[k-1], t[k]]); ``gps``:
     (times, positions (M, 3) lat/lon/h, velocities (M, 3) NED, valid flags) of the GPS samples;
     ``noise``: the EKF's :class:`~man_sim.nav.gpsins.GpsInsNoise`."""
-    if t_out is None or t_out <= t[0]:
+    k0 = outage_step(t, t_out)
+    if k0 is None:
         return Start(0, truth0.copy(), np.zeros(3), np.zeros(3), "truth")
-    k0 = int(np.searchsorted(t, t_out - 1e-9))
     if k0 >= len(t) - 1:
         raise ValueError(f"GPS outage at {t_out} s is after the end of the sortie")
     gps_t, gpos, gvel, valid = gps
@@ -84,6 +84,14 @@ def start_state(
         p0_from_gpsins(res.x[-1], res.P_diag[-1]),
         res,
     )
+
+
+def outage_step(t: np.ndarray, t_out: float | None) -> int | None:
+    """The first filter step at or after the GPS outage ``t_out`` (s) on the grid ``t``; None
+    without a GPS phase (no outage, or one at the start)."""
+    if t_out is None or t_out <= t[0]:
+        return None
+    return int(np.searchsorted(t, t_out - 1e-9))
 
 
 def p0_from_gpsins(x9: np.ndarray, p15: np.ndarray) -> np.ndarray:

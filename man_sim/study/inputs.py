@@ -57,10 +57,16 @@ def on_grid(t_grid: np.ndarray, ts: np.ndarray, vals: np.ndarray) -> np.ndarray:
     out = np.full(len(t_grid), np.nan)
     if len(ts) == 0:
         return out
-    idx = np.searchsorted(t_grid, ts - 1e-6)
-    ok = (idx < len(t_grid)) & (np.abs(t_grid[np.minimum(idx, len(t_grid) - 1)] - ts) < 1e-6)
+    idx, ok = grid_steps(t_grid, ts)
     out[idx[ok]] = vals[ok]
     return out
+
+
+def grid_steps(t_grid: np.ndarray, ts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The filter step of each sample time ``ts`` and whether it coincides with it (to 1 µs)."""
+    idx = np.searchsorted(t_grid, ts - 1e-6)
+    ok = (idx < len(t_grid)) & (np.abs(t_grid[np.minimum(idx, len(t_grid) - 1)] - ts) < 1e-6)
+    return idx, ok
 
 
 def delayed(t: np.ndarray, values: np.ndarray, delay_s: float) -> np.ndarray:
@@ -178,3 +184,113 @@ def nav_inputs(truth, log, control_delay_s: float = 0.0, told=None) -> NavInputs
         gps=gps,
         wind=sub[list(T.WIND)].to_numpy(np.float64),
     )
+
+
+class InputStream:
+    """:func:`nav_inputs` made as the sensor samples arrive, step by step, bit for bit.
+
+    The filter grid ``t`` (N,) s is the planned IMU grid (t0, then the IMU sample times); the
+    samples of :meth:`man_sim.sensors.stream.SensorStream.advance` are placed on it as they come
+    (:meth:`add`). Step k is final once the IMU sample of step k + 1 is in: the lever-arm
+    compensation takes the rate at t_k from the mean rates of steps k and k + 1
+    (:func:`at_step_ends`), so the filter runs one IMU step (10 ms at 100 Hz) behind the sensors.
+    :meth:`final` gives the steps made final since the last call; at the end of the flight
+    :meth:`close` makes the last step final (with its own mean, as :func:`at_step_ends` does)."""
+
+    def __init__(self, t: np.ndarray, t_truth: np.ndarray, control_delay_s: float, told=None):
+        self.t = np.asarray(t, float)
+        n = len(self.t)
+        self._tt = np.asarray(t_truth, float)
+        self.rows = np.searchsorted(self._tt, self.t - 1e-9)
+        self._delay = float(control_delay_s)
+        self._arms = (
+            (lever.arm(told.imu.lever_arm), lever.arm(told.vanes.position))
+            if told is not None
+            else (np.zeros(3), np.zeros(3))
+        )
+        nan = np.full
+        self.dv, self.dth = np.zeros((n, 3)), np.zeros((n, 3))
+        self.tas, self.alpha, self.beta, self.h = (nan(n, np.nan) for _ in range(4))
+        self.mag, self.gps = nan((n, 3), np.nan), nan((n, len(GPS_FIELDS)), np.nan)
+        self.controls, self.rho = np.empty((n, 4)), np.empty(n)
+        self._imu = 0  # IMU samples in (steps 1 … _imu)
+        self._done = 0  # steps made final (0 … _done − 1)
+        self._held = np.nan  # the last pitot sample of the final steps
+
+    def _place(self, ts, vals, out) -> None:
+        if len(ts):
+            idx, ok = grid_steps(self.t, ts)
+            out[idx[ok]] = vals[ok]
+
+    def add(self, new: dict) -> None:
+        """Place the samples of one :meth:`~man_sim.sensors.stream.SensorStream.advance`."""
+        if "imu" in new:
+            ts, dth, dv = new["imu"]
+            i0 = self._imu + 1
+            self.dth[i0 : i0 + len(ts)], self.dv[i0 : i0 + len(ts)] = dth, dv
+            self._imu += len(ts)
+        if "pitot" in new:
+            self._place(*new["pitot"], self.tas)
+        if "vanes" in new:
+            ts, a, b = new["vanes"]
+            self._place(ts, a, self.alpha)
+            self._place(ts, b, self.beta)
+        if "baro" in new:
+            self._place(*new["baro"], self.h)
+        if "mag" in new:
+            ts, mb = new["mag"]
+            for i in range(3):
+                self._place(ts, mb[:, i], self.mag[:, i])
+        if "gps" in new:
+            g = new["gps"]
+            ok = np.asarray(g["valid"], bool)
+            for i, nm in enumerate(GPS_FIELDS):
+                self._place(g["t"][ok], g[nm.removeprefix("gps_")][ok], self.gps[:, i])
+
+    def final(self, cols, last: bool = False) -> slice | None:
+        """Make final the steps whose inputs are all in (``cols``: the truth columns, for the
+        controls and density); returns their slice, or None. ``last``: the flight has ended."""
+        k1 = self._imu + 1 if last else self._imu  # steps _done … k1 − 1 become final
+        k0 = self._done
+        if k1 <= k0:
+            return None
+        rows = self.rows[k0:k1]
+        if self._delay:
+            tt = self._tt
+            w0 = max(int(np.searchsorted(tt, tt[rows[0]] - self._delay)) - 1, 0)
+            w = slice(w0, int(rows[-1]) + 1)
+            ctrl = np.column_stack([cols[c][w] for c in T.CONTROLS])
+            self.controls[k0:k1] = delayed(tt[w], ctrl, self._delay)[rows - w0]
+        else:
+            self.controls[k0:k1] = np.column_stack([cols[c][rows] for c in T.CONTROLS])
+        self.rho[k0:k1] = cols["rho"][rows]
+        r_imu, r_van = self._arms
+        if r_imu.any() or r_van.any():
+            self._compensate(k0, k1, last)
+        self._done = k1
+        return slice(k0, k1)
+
+    def _compensate(self, k0: int, k1: int, last: bool) -> None:
+        """:func:`lever_compensated` on steps k0 … k1 − 1, from the rows around them only."""
+        # the rates at t_{k0-1} … t_{k1-1}: the window's first two rates are its own (row 0
+        # takes row 1's), so it starts two steps back; and it reaches one step ahead
+        a = max(k0 - 2, 0)
+        b = k1 if last else k1 + 1
+        t = self.t[a:b]
+        w = at_step_ends(gyro_rates(t, self.dth[a:b]))
+        s = slice(k0 - a, k1 - a)
+        r_imu, r_van = self._arms
+        if r_imu.any():
+            off = lever.dv_offset(w, np.diff(t, prepend=t[0]), r_imu)
+            self.dv[k0:k1] = self.dv[k0:k1] - off[s]
+        if r_van.any():
+            alpha, beta = self.alpha[k0:k1], self.beta[k0:k1]
+            at = np.isfinite(alpha) & np.isfinite(beta)
+            tas = self.tas[k0:k1]
+            V = held(np.concatenate([[self._held], tas]))[1:]
+            ok = np.isfinite(tas)
+            if ok.any():
+                self._held = float(tas[ok][-1])
+            if not np.isfinite(V[at]).all():
+                raise ValueError("the vanes' lever-arm compensation needs the pitot's airspeed")
+            _, alpha[at], beta[at] = lever.flow_at_cg(V[at], alpha[at], beta[at], w[s][at], r_van)

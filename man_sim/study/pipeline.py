@@ -36,6 +36,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from man_sim.core.earth import local_ne
 from man_sim.core.seeds import child
 from man_sim.nav import layout as L
 from man_sim.nav.floor import air_data_floor
@@ -45,10 +46,12 @@ from man_sim.nav.man import ManInputs, StrapdownInputs, run_man, run_strapdown
 from man_sim.nav.online import OnlineFilter, OnlineIns, OnlineStrapdown, OnlineThesis, sample_at
 from man_sim.nav.registry import Architecture
 from man_sim.nav.start import Start, start_state
-from man_sim.nav.tuning import Tuning, carried, derive, thesis_tuning
+from man_sim.nav.tuning import Tuning, thesis_tuning
 from man_sim.study import fidelity, metrics
+from man_sim.study.filter_setup import strapdown_plan, told_field
 from man_sim.study.inputs import NavInputs, nav_inputs
 from man_sim.study.keys import RunKey, Settings, root_seed
+from man_sim.study.mission import rtl_metrics
 from man_sim.study.runspec import RunSpec, flight_seed, resolve, sysid_key
 from man_sim.study.streams import sensors_for, truth_for
 from man_sim.study.sysid import identify_run
@@ -240,6 +243,7 @@ def _reduce(
         idx = None if out.P9 is None else out.p9_steps - k0
         cons, nees_t = metrics.consistency(t, out.est, truth9, out.p_diag, (w0, w1), out.P9, idx)
         row.update(cons)
+    row.update(rtl_row(spec, t, out.est, truth9))
     row["status"] = out.status
     row["message"] = out.message
     err = err.assign(nees=nees_t)
@@ -248,6 +252,28 @@ def _reduce(
     nav = _solution_frame(t, out.est, out.p_diag, err, truth9) if keep_solution else None
     row["wall_s"] = time.perf_counter() - wall0
     return RunResult(row, ser, nav)
+
+
+def rtl_row(spec: RunSpec, t: np.ndarray, est: np.ndarray, truth9: np.ndarray) -> dict:
+    """The mission metrics of a return-to-launch sortie (:func:`man_sim.study.mission.rtl_metrics`,
+    GPS cut at the outage, home the site origin), with the autotest's limit: 150 m for a filter
+    with airspeed rows, 300 m without. Empty for a sortie without an ``rtl`` command."""
+    sc = spec.scenario
+    rtl = [c for c in sc.pilot if c.cmd == "rtl"]
+    if not rtl or spec.outage_s is None or not np.isfinite(est).all():
+        return {}
+    site = sc.site
+    lat0, lon0 = math.radians(site.lat_deg), math.radians(site.lon_deg)
+    ne = [
+        np.column_stack(local_ne(x[:, L.LAT], x[:, L.LON], lat0, lon0, site.elevation_m))
+        for x in (truth9, est)
+    ]
+    arch = spec.key.architecture
+    limit = 150.0 if {"air", "pitot"} & set(arch.rows) else 300.0
+    m = rtl_metrics(t, ne[0], ne[1], spec.outage_s, rtl[0].t, limit_m=limit)
+    m["rtl_limit_m"] = limit
+    m["guidance"] = sc.guidance.source
+    return m
 
 
 # --------------------------------------------------------------------------- navigation
@@ -355,7 +381,7 @@ def strapdown_inputs(spec: RunSpec, inp: NavInputs, st: Start) -> StrapdownInput
     """The run's sensors as the filters take them (:class:`~man_sim.nav.man.StrapdownInputs`,
     from t = 0): raw increments, every aiding row, the magnetometer over the told Earth field's
     magnitude, and GPS only when the sortie has a GPS phase."""
-    mn = float(np.linalg.norm(spec.sensors_told.mag.field_ned)) or 1.0
+    mn = told_field(spec)
     # a sortie without a GPS outage is GPS-denied from t = 0 for every filter (the scenario
     # contract, :class:`man_sim.flight.scenario.Gps`): the GPS rows see no sample
     gps = inp.gps if st.gps_start else np.full_like(inp.gps, np.nan)
@@ -377,21 +403,9 @@ def strapdown_inputs(spec: RunSpec, inp: NavInputs, st: Start) -> StrapdownInput
 def strapdown_problem(spec: RunSpec, inp: NavInputs, st: Start) -> StrapdownProblem:
     """The strapdown run of ``spec`` from t = 0: raw increments (the filter calibrates the IMU
     itself while GPS is up; consider blocks freeze at the outage), all sensor rows
-    (:func:`strapdown_inputs`), the truth at t = 0 as x0 and the derived tuning
-    (:func:`man_sim.nav.tuning.derive`) of the nominal grade and the told sensors. A filter
-    carries the blocks of the errors it is told of (the VDM's structural residual, the pitot and
-    vane biases: :func:`man_sim.nav.tuning.carried`)."""
-    scfg = spec.sensors_told
-    arch = carried(spec.key.architecture, scfg, spec.expectation)
-    t = inp.t
+    (:func:`strapdown_inputs`) and :func:`strapdown_plan`'s start and tuning."""
+    arch, x0, tun, t_cons = strapdown_plan(spec, inp.t, inp.truth9[0], st.gps_start, st.k0)
     si = strapdown_inputs(spec, inp, st)
-    dt = float(np.median(np.diff(t)))
-    x0 = np.zeros(arch.n)
-    x0[: L.NAV] = inp.truth9[0]
-    tun = derive(
-        arch, spec.grade_nominal, scfg, spec.expectation, dt, float(x0[L.LAT]), float(x0[L.H])
-    )
-    t_cons = float(t[st.k0]) if st.gps_start else -math.inf
     return StrapdownProblem(
         si, arch, spec.airframe, x0, tun.p0**2, tun, spec.settings.sigma, t_cons
     )

@@ -12,8 +12,12 @@ import dataclasses
 import functools
 from collections import OrderedDict
 
+from man_sim.core.errors import ConfigError
 from man_sim.flight.cache import cached_fly
+from man_sim.flight.sortie import fly
+from man_sim.nav import registry
 from man_sim.sensors import synthesize
+from man_sim.study.in_loop import InLoop
 from man_sim.study.keys import RunKey, Settings
 from man_sim.study.runspec import (
     RunSpec,
@@ -34,8 +38,42 @@ def _truth_cached(flight: RunKey, settings: Settings):
 
 
 def truth_for(key: RunKey, settings: Settings):
-    """(Scenario, Truth, flight seed) of the run, flown once per process and disk-cached."""
+    """(Scenario, Truth, flight seed) of the run, flown once per process and disk-cached; a
+    scenario flown on a filter's estimate (``guidance: {source: nav}``) is flown per filter
+    (:func:`guided_key`), kept per process and never disk-cached."""
+    sc, _ = scenario_for(key.flight(), settings)
+    if sc.guidance.source == "nav":
+        return _truth_in_loop(guided_key(key, sc), settings)
     return _truth_cached(key.flight(), settings)
+
+
+def guided_key(key: RunKey, sc) -> RunKey:
+    """The run whose filter flies a ``guidance: {source: nav}`` sortie: ``key`` with the
+    scenario's ``guidance.arch`` (default: the run's own architecture), with what the filter
+    is told and the sensors it reads; the flight then depends on all of that."""
+    from_arch = sc.guidance.arch
+    if from_arch is None:
+        return key
+    try:
+        arch = registry.get(from_arch)
+    except ValueError as exc:
+        raise ConfigError(key.scenario, "guidance.arch", str(exc)) from None
+    return dataclasses.replace(key, architecture=arch)
+
+
+@functools.lru_cache(maxsize=4)
+def _truth_in_loop(key: RunKey, settings: Settings):
+    spec = resolve(key, settings)
+    xml = flight_xml(key.flight(), spec.scenario, spec.scenario_path)
+    truth = fly(
+        spec.scenario,
+        spec.flight_seed,
+        xml,
+        scenario_path=str(spec.scenario_path),
+        navigator=InLoop(spec),
+    )
+    truth.meta["guidance"] = {"source": "nav", "arch": key.architecture.name}
+    return spec.scenario, truth, spec.flight_seed
 
 
 _SENSOR_CACHE: OrderedDict = OrderedDict()

@@ -1,0 +1,96 @@
+"""A filter in the loop: the sensors, the filter-rate inputs and a registry filter made online as
+the truth is flown, so the autopilot can fly on the estimate (issue 22).
+
+:class:`InLoop` is the study side of :class:`man_sim.flight.sortie.Navigator`: at each guidance
+instant the flight hands it the truth rows flown so far; it synthesises the samples they complete
+(:class:`~man_sim.sensors.stream.SensorStream`), places them on the filter grid
+(:class:`~man_sim.study.inputs.InputStream`) and steps the filter
+(:class:`~man_sim.nav.online.OnlineStrapdown`) over every step that is final. Each stage is the
+batch stage's own code fed in blocks, so the filter the aircraft flies on is, bit for bit, the
+filter :func:`man_sim.study.pipeline.navigate` runs afterwards over the same truth
+(``tests/test_in_loop.py``). The filter runs one IMU step behind the truth (10 ms at 100 Hz, the
+lever-arm compensation's look-ahead): the guidance reads the estimate of t_k − Δt.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from man_sim.core import truth as T
+from man_sim.nav import layout as L
+from man_sim.nav.man import StrapdownInputs
+from man_sim.nav.online import Estimate, OnlineStrapdown, sample_at
+from man_sim.nav.start import outage_step
+from man_sim.sensors.stream import SensorStream
+from man_sim.study.filter_setup import strapdown_plan, told_field
+from man_sim.study.inputs import InputStream
+from man_sim.study.runspec import RunSpec, sensor_seed
+
+
+class InLoop:
+    """The strapdown filter of ``spec`` online, fed by the flight (module docstring)."""
+
+    def __init__(self, spec: RunSpec):
+        arch = spec.key.architecture
+        if arch.formulation != "strapdown":
+            raise ValueError(
+                f"guidance.arch: {arch.name!r} cannot fly the aircraft (only the strapdown "
+                "formulation's filters run in the loop)"
+            )
+        self.spec = spec
+        self.filter: OnlineStrapdown | None = None
+        self.last: Estimate | None = None
+
+    def start(self, cols, t_truth: np.ndarray, dt: float) -> None:
+        """Before the first step: ``cols`` holds truth row 0; ``t_truth`` is the planned grid."""
+        spec = self.spec
+        first = {c: float(cols[c][0]) for c in ("lat", "lon", "h", "p_static")}
+        self.sensors = SensorStream(
+            t_truth, dt, first, spec.sensors, sensor_seed(spec), spec.grade, spec.key.scenario
+        )
+        t = np.concatenate([[t_truth[0]], self.sensors.imu.t])
+        self.inputs = inp = InputStream(t, t_truth, spec.control_delay_s, spec.sensors_told)
+        k0 = outage_step(t, spec.outage_s)
+        self._truth0 = np.array([cols[c][0] for c in T.NAV])
+        self._plan = strapdown_plan(spec, t, self._truth0, k0 is not None, k0 or 0)
+        self._mag = np.full_like(inp.mag, np.nan)
+        gps = inp.gps if k0 is not None else np.full_like(inp.gps, np.nan)
+        self._mn = told_field(spec)
+        self.si = StrapdownInputs(
+            t, inp.dv, inp.dth, inp.controls, inp.rho, inp.tas, inp.alpha, inp.beta, inp.h,
+            self._mag, gps,
+        )  # fmt: skip
+
+    def estimate(self, cols, k: int, last: bool = False) -> Estimate | None:
+        """The filter after every step that truth rows 0..``k`` make final (None before its
+        first step). ``last``: the flight has ended at row ``k``."""
+        self.inputs.add(self.sensors.advance(cols, k))
+        s = self.inputs.final(cols, last=last)
+        if s is None:
+            return self.last
+        self._mag[s] = self.inputs.mag[s] / self._mn
+        for j in range(s.start, s.stop):
+            if j == 0:
+                arch, x0, tun, t_cons = self._plan
+                self.filter = OnlineStrapdown(
+                    arch, self.spec.airframe, x0, tun.p0**2, tun, sample_at(self.si, 0),
+                    len(self.si.t), self.spec.settings.sigma, t_consider=t_cons,
+                )  # fmt: skip
+            elif self.filter is not None and self.last is not None and self.last.status != "ok":
+                break  # a diverged filter takes no further step: the guidance keeps its last
+            else:
+                self.last = self.filter.step(sample_at(self.si, j))
+        return self.last
+
+    def nav(self, cols, k: int) -> tuple[float, float, float, float, float] | None:
+        """What the guidance reads at truth row ``k``: (lat, lon rad, h m, vN, vE m/s) of the
+        estimate, or None before the filter's first step."""
+        e = self.estimate(cols, k)
+        if e is None:
+            return None
+        x = e.x
+        return float(x[L.LAT]), float(x[L.LON]), float(x[L.H]), float(x[L.VN]), float(x[L.VE])
+
+    def finish(self, cols, k: int) -> None:
+        """After the flight (last row ``k``): the filter through the last step."""
+        self.estimate(cols, k, last=True)

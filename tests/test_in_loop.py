@@ -1,0 +1,80 @@
+"""A filter in the flight loop (issue 22): made online from the truth as it is flown, it is the
+batch pipeline's filter over the same truth, bit for bit; flying on it moves the aircraft."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from man_sim.flight.sortie import fly
+from man_sim.nav import registry
+from man_sim.study.in_loop import InLoop
+from man_sim.study.inputs import nav_inputs
+from man_sim.study.keys import RunKey, Settings
+from man_sim.study.pipeline import start_for, strapdown_problem
+from man_sim.study.runspec import resolve, sensor_seed
+from man_sim.sensors import synthesize
+
+
+class OnTruth(InLoop):
+    """The filter in the loop, but the guidance flies on the truth (``guidance: truth``)."""
+
+    def nav(self, cols, k):
+        super().nav(cols, k)
+        return None
+
+
+def _spec(arch, grade, aiding, scenario="racetrack_outage", duration=75.0):
+    key = RunKey(
+        scenario=scenario,
+        seed=1,
+        architecture=registry.get(arch),
+        imu_grade=grade,
+        aiding=aiding,
+        wind="moderate",
+    )
+    return resolve(key, Settings(duration_s=duration))
+
+
+def _batch(spec, truth):
+    log = synthesize(truth, spec.sensors, sensor_seed(spec), grade=spec.grade)
+    inp = nav_inputs(truth, log, spec.control_delay_s, spec.sensors_told)
+    return log, strapdown_problem(spec, inp, start_for(spec, inp, log)).run()
+
+
+@pytest.mark.parametrize(
+    ("arch", "grade", "aiding"),
+    [("full", "industrial", "calibrated"), ("airdata_ekf", "tactical", "uncalibrated")],
+)
+def test_the_filter_in_the_loop_is_the_batch_filter_bit_for_bit(arch, grade, aiding):
+    spec = _spec(arch, grade, aiding)
+    nav = OnTruth(spec)
+    truth = fly(spec.scenario, spec.flight_seed, spec.scenario.aircraft_xml(), navigator=nav)
+    log, res = _batch(spec, truth)
+    assert nav.sensors.log().equals(log)
+    online = nav.filter.result()
+    assert online.status == res.status == "ok"
+    assert np.array_equal(online.x, res.x)
+    assert np.array_equal(online.P_diag, res.P_diag)
+
+
+def test_flying_on_the_estimate_moves_the_aircraft_and_the_filter_follows_it():
+    spec = _spec("full", "industrial", "calibrated")
+    xml = spec.scenario.aircraft_xml()
+    nav = InLoop(spec)
+    truth = fly(spec.scenario, spec.flight_seed, xml, navigator=nav)
+    on_truth = fly(spec.scenario, spec.flight_seed, xml)
+    assert truth.meta["status"] == "ok"
+    d = np.hypot(*(truth.col(c) - on_truth.col(c) for c in ("lat", "lon")))
+    assert d.max() > 0  # the guidance read the estimate, not the truth
+    _, res = _batch(spec, truth)  # the batch filter over the truth that was flown
+    assert np.array_equal(nav.filter.result().x, res.x)
+
+
+def test_only_a_strapdown_filter_flies():
+    spec = _spec("full", "industrial", "ideal")
+    thesis = dataclasses.replace(spec, key=dataclasses.replace(spec.key, architecture=registry.get("ukf_thesis") if "ukf_thesis" in registry.names() else registry.get(registry.names("thesis")[0])))
+    with pytest.raises(ValueError, match="guidance.arch"):
+        InLoop(thesis)
