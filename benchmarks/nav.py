@@ -27,6 +27,7 @@ import numpy as np
 from man_sim.nav import registry
 from man_sim.nav.man import ManInputs, filterpy_reference, run_man
 from man_sim.nav.tuning import thesis_tuning
+from man_sim.study import navigation as nv
 from man_sim.study import pipeline as pl
 from man_sim.study.inputs import nav_inputs
 from man_sim.study.keys import RunKey, Settings
@@ -44,11 +45,11 @@ def _problems(grade: str, wind: str, world: dict):
     _, truth, _ = pl.truth_for(key, st)
     log = pl.sensors_for(spec)
     inp = nav_inputs(truth, log, spec.control_delay_s, spec.sensors_told)
-    start = pl.start_for(spec, inp, log)
+    start = nv.start_for(spec, inp, log)
     probs = {}
     for name in registry.names("strapdown"):
         sp = resolve(RunKey("racetrack_outage", 0, name, grade, 0.0, wind, **world), st)
-        probs[name] = pl.strapdown_problem(sp, inp, start)
+        probs[name] = nv.strapdown_problem(sp, inp, start)
     k0 = start.k0
     t = inp.t[k0:]
     dtv = np.diff(t, prepend=t[0])

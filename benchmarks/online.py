@@ -5,9 +5,9 @@ Python, one sample at a time (issue 22's loop).
     python benchmarks/online.py [--arch ARCH] [--steps K] [--repeat N] [--grade GRADE]
 
 The workload is ``racetrack_outage`` in the default world (calibrated + nonlinear, moderate
-wind), any architecture (:func:`man_sim.study.pipeline.online_for`: a strapdown filter from
+wind), any architecture (:func:`man_sim.study.navigation.online_for`: a strapdown filter from
 t = 0, the thesis formulation and INS alone from the outage). The batch figure is
-:func:`~man_sim.study.pipeline.navigate`'s µs per step it runs; the online one steps K
+:func:`~man_sim.study.navigation.navigate`'s µs per step it runs; the online one steps K
 samples past the outage (:func:`man_sim.nav.online.sample_at` each; a strapdown filter steps
 through the GPS phase too) and checks the last against the batch run.
 The machine is shared and its speed drifts up to 2×: read the ratio.
@@ -21,6 +21,7 @@ import time
 import numpy as np
 
 from man_sim.nav.online import sample_at
+from man_sim.study import navigation as nv
 from man_sim.study import pipeline as pl
 from man_sim.study.inputs import nav_inputs
 from man_sim.study.keys import RunKey, Settings
@@ -36,14 +37,14 @@ def main(arch: str = "full", steps: int = 3000, repeat: int = 3, grade: str = "i
     _, truth, _ = pl.truth_for(key, st)
     log = pl.sensors_for(spec)
     inp = nav_inputs(truth, log, spec.control_delay_s, spec.sensors_told)
-    start = pl.start_for(spec, inp, log)
-    si = pl.strapdown_inputs(spec, inp, start)
-    out = pl.navigate(spec, inp, start)  # compile / load the numba caches
+    start = nv.start_for(spec, inp, log)
+    si = nv.strapdown_inputs(spec, inp, start)
+    out = nv.navigate(spec, inp, start)  # compile / load the numba caches
     batch, online = np.inf, np.inf
     for _ in range(repeat):
         t0 = time.perf_counter()
-        out = pl.navigate(spec, inp, start)
-        f, first = pl.online_for(spec, inp, start)
+        out = nv.navigate(spec, inp, start)
+        f, first = nv.online_for(spec, inp, start)
         batch = min(batch, (time.perf_counter() - t0) / (len(si.t) - 1 - first))
         ks = range(first + 1, min(start.k0 + steps, len(si.t)))
         t0 = time.perf_counter()

@@ -75,7 +75,8 @@ def inputs_from_truth(truth, gyro=None, dv=None, tas=None, alpha=None, beta=None
 
 def strapdown_setup(key, settings):
     """(spec, truth, nav inputs, start) of a strapdown run of ``key``: what
-    :func:`man_sim.study.pipeline.strapdown_problem` takes, for tests that look inside a run."""
+    :func:`man_sim.study.navigation.strapdown_problem` takes, for tests that look inside a run."""
+    from man_sim.study import navigation as nv
     from man_sim.study import pipeline as pl
     from man_sim.study.inputs import nav_inputs
     from man_sim.study.runspec import resolve
@@ -84,4 +85,4 @@ def strapdown_setup(key, settings):
     _, truth, _ = pl.truth_for(key, settings)
     log = pl.sensors_for(spec)
     inp = nav_inputs(truth, log, spec.control_delay_s, spec.sensors_told)
-    return spec, truth, inp, pl.start_for(spec, inp, log)
+    return spec, truth, inp, nv.start_for(spec, inp, log)

@@ -11,6 +11,7 @@ import pytest
 from man_sim.nav import layout as L
 from man_sim.nav import registry
 from man_sim.nav.man import StrapdownInputs, measurement_matrix
+from man_sim.study import navigation as nv
 from man_sim.study import pipeline as pl
 from man_sim.study.keys import RunKey, Settings
 from tests.conftest import strapdown_setup
@@ -40,7 +41,7 @@ def test_its_states_are_learned_in_the_gps_phase_and_it_is_consistent():
         "racetrack_outage", 0, "airdata_ekf", "tactical", 0.0, "moderate", aiding="calibrated"
     )
     spec, truth, inp, start = strapdown_setup(key, st)
-    prob = pl.strapdown_problem(spec, inp, start)
+    prob = nv.strapdown_problem(spec, inp, start)
     res = prob.run()
     assert res.status == "ok"
     lay = registry.get("airdata_ekf").layout()

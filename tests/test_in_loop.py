@@ -10,12 +10,12 @@ import pytest
 
 from man_sim.flight.sortie import fly
 from man_sim.nav import registry
+from man_sim.sensors import synthesize
 from man_sim.study.in_loop import InLoop
 from man_sim.study.inputs import nav_inputs
 from man_sim.study.keys import RunKey, Settings
-from man_sim.study.pipeline import start_for, strapdown_problem
+from man_sim.study.navigation import navigate, start_for, strapdown_problem
 from man_sim.study.runspec import resolve, sensor_seed
-from man_sim.sensors import synthesize
 
 
 class OnTruth(InLoop):
@@ -60,6 +60,21 @@ def test_the_filter_in_the_loop_is_the_batch_filter_bit_for_bit(arch, grade, aid
     assert np.array_equal(online.P_diag, res.P_diag)
 
 
+@pytest.mark.parametrize("arch", ["ins", "thesis_airspeed"])
+def test_ins_alone_and_the_thesis_formulation_in_the_loop_are_their_batch_runs(arch):
+    """They start at the outage from the GPS/INS solution over the steps flown so far."""
+    spec = _spec(arch, "industrial", "calibrated")
+    nav = OnTruth(spec)
+    truth = fly(spec.scenario, spec.flight_seed, spec.scenario.aircraft_xml(), navigator=nav)
+    log = synthesize(truth, spec.sensors, sensor_seed(spec), grade=spec.grade)
+    inp = nav_inputs(truth, log, spec.control_delay_s, spec.sensors_told)
+    out = navigate(spec, inp, start_for(spec, inp, log))
+    f = nav.filter
+    online = f.states() if arch == "ins" else f.result().x[:, :9]
+    assert len(online) == len(out.est) > 1000
+    assert np.array_equal(online, out.est)
+
+
 def test_flying_on_the_estimate_moves_the_aircraft_and_the_filter_follows_it():
     spec = _spec("full", "industrial", "calibrated")
     xml = spec.scenario.aircraft_xml()
@@ -73,8 +88,10 @@ def test_flying_on_the_estimate_moves_the_aircraft_and_the_filter_follows_it():
     assert np.array_equal(nav.filter.result().x, res.x)
 
 
-def test_only_a_strapdown_filter_flies():
+def test_the_floor_cannot_fly():
     spec = _spec("full", "industrial", "ideal")
-    thesis = dataclasses.replace(spec, key=dataclasses.replace(spec.key, architecture=registry.get("ukf_thesis") if "ukf_thesis" in registry.names() else registry.get(registry.names("thesis")[0])))
+    floor = dataclasses.replace(
+        spec, key=dataclasses.replace(spec.key, architecture=registry.get("floor"))
+    )
     with pytest.raises(ValueError, match="guidance.arch"):
-        InLoop(thesis)
+        InLoop(floor)

@@ -23,6 +23,7 @@ from man_sim.nav import registry
 from man_sim.nav.tuning import TAU_MODEL_FORCE, carried, derive
 from man_sim.sensors import SensorConfig, resolve_grade
 from man_sim.study import fidelity
+from man_sim.study import navigation as nv
 from man_sim.study import pipeline as pl
 from man_sim.study.keys import RunKey, Settings
 from man_sim.study.runspec import resolve
@@ -105,7 +106,7 @@ def test_the_block_is_learned_in_the_gps_phase_and_saves_full_at_0_percent():
     st = Settings()
     key = RunKey("racetrack_outage", 0, "full", "tactical", 0.0, "moderate", truth="nonlinear")
     spec, truth, inp, start = strapdown_setup(key, st)
-    prob = pl.strapdown_problem(spec, inp, start)
+    prob = nv.strapdown_problem(spec, inp, start)
     assert prob.arch.has("model_force")
     res = prob.run()
     assert res.status == "ok"
@@ -125,7 +126,7 @@ def test_the_block_is_learned_in_the_gps_phase_and_saves_full_at_0_percent():
             spec.expectation, vdm_structural=(0.0, 0.0, 0.0), vdm_error_pct=0.0
         ),
     )
-    bare = pl.strapdown_problem(exact, inp, start)
+    bare = nv.strapdown_problem(exact, inp, start)
     assert not bare.arch.has("model_force")
     rb = bare.run()
     k = int(np.searchsorted(res.t, res.t[-1]))
@@ -178,7 +179,7 @@ def test_the_vane_bias_states_are_learned_in_the_gps_phase_and_the_pitot_bias_is
     scale factor's s·V are one error, which is why it is not carried by default."""
     key = RunKey("racetrack_outage", 0, "full", "tactical", 0.0, "moderate", aiding="calibrated")
     spec, truth, inp, start = strapdown_setup(key, Settings())
-    prob = pl.strapdown_problem(spec, inp, start)
+    prob = nv.strapdown_problem(spec, inp, start)
     k60 = int(np.searchsorted(inp.t, 60.0))
     res = prob.run()
     assert res.status == "ok"

@@ -12,7 +12,7 @@ import pytest
 from man_sim.nav import layout as L
 from man_sim.nav import registry
 from man_sim.nav.online import OnlineStrapdown, sample_at
-from man_sim.study import pipeline as pl
+from man_sim.study import navigation as nv
 from man_sim.study.keys import RunKey, Settings
 from tests.conftest import strapdown_setup
 
@@ -24,7 +24,7 @@ SHORT = Settings(duration_s=75.0)
 
 def _online_against_batch(key: RunKey, steps: int = STEPS):
     spec, _, inp, start = strapdown_setup(key, SHORT)
-    prob = pl.strapdown_problem(spec, inp, start)
+    prob = nv.strapdown_problem(spec, inp, start)
     batch = prob.run()
     si = prob.inputs
     f = prob.online()
@@ -60,7 +60,7 @@ def test_online_steps_refuse_bad_samples():
     """A sample out of time order, and a step past the capacity, are errors naming the step."""
     key = RunKey("racetrack_outage", 0, "baseline", "industrial", 0.0, "calm")
     spec, _, inp, start = strapdown_setup(key, Settings())
-    prob = pl.strapdown_problem(spec, inp, start)
+    prob = nv.strapdown_problem(spec, inp, start)
     si = prob.inputs
     f = OnlineStrapdown(
         prob.arch, prob.airframe, prob.x0, prob.P0, prob.tuning, sample_at(si, 0), 3
@@ -84,12 +84,12 @@ def test_online_steps_refuse_bad_samples():
 
 
 def _online_against_navigate(key: RunKey, steps: int, settings: Settings | None = None):
-    """The run's filter online (:func:`man_sim.study.pipeline.online_for`) against
-    :func:`man_sim.study.pipeline.navigate`, from the outage step (what the run row reduces)."""
+    """The run's filter online (:func:`man_sim.study.navigation.online_for`) against
+    :func:`man_sim.study.navigation.navigate`, from the outage step (what the run row reduces)."""
     spec, _, inp, start = strapdown_setup(key, settings or Settings())
-    batch = pl.navigate(spec, inp, start)
-    f, first = pl.online_for(spec, inp, start)
-    si = pl.strapdown_inputs(spec, inp, start)
+    batch = nv.navigate(spec, inp, start)
+    f, first = nv.online_for(spec, inp, start)
+    si = nv.strapdown_inputs(spec, inp, start)
     k0 = start.k0
     ks, est = [], []
     for k in range(first + 1, min(k0 + steps, len(si.t))):
@@ -132,7 +132,7 @@ def test_ins_and_the_thesis_formulation_online_equal_their_batch_runs(arch):
 @pytest.mark.parametrize("scenario", ["racetrack_outage", "figure8"])
 def test_every_architecture_online_equals_its_batch_run(scenario, grade):
     """Every registry architecture but the air-data floor (no filter), INS alone included,
-    through :func:`man_sim.study.pipeline.online_for`, two sorties (with a GPS phase, and
+    through :func:`man_sim.study.navigation.online_for`, two sorties (with a GPS phase, and
     GPS-denied from t = 0), two grades, light wind: the whole run (75 s), bit for bit."""
     for arch in registry.names():
         if arch == "floor":

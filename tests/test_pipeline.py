@@ -64,17 +64,17 @@ def test_the_strapdown_filters_see_gps_only_before_an_outage(monkeypatch):
     filters. The strapdown filters then fuse the force rows and no GPS sample at all; with an
     outage, GPS samples before it and none after. (They used to fuse the no-outage sortie's GPS
     throughout, which made those runs GPS/INS: 0.12 m/s after 300 s with a consumer IMU.)"""
-    import man_sim.study.pipeline as pl
     from man_sim.nav import layout as L
+    from man_sim.study import navigation as nv
 
     got = {}
-    run0 = pl.StrapdownProblem.run
+    run0 = nv.StrapdownProblem.run
 
     def run(self):
         got["r"] = run0(self)
         return got["r"]
 
-    monkeypatch.setattr(pl.StrapdownProblem, "run", run)
+    monkeypatch.setattr(nv.StrapdownProblem, "run", run)
     gps = slice(L.M_GPS, L.M_GPS + 6)
     key = RunKey("racetrack", 0, "baseline", "industrial", 0.0, "calm")
     assert run_one(key, Settings(duration_s=20.0)).row["status"] == "ok"

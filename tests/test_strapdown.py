@@ -588,6 +588,7 @@ def test_mean_wind_learned_with_gps_and_held_through_the_outage():
     running mean whose error decayed in τ) the filter's outage wind was ±0.6 m/s of what it
     knew to ±1.3, and the wind block cost 81 → 122 m (tactical, 4 seeds)."""
     from man_sim.core.earth import radii
+    from man_sim.study import navigation as nv
     from man_sim.study import pipeline as pl
     from man_sim.study.inputs import nav_inputs
     from man_sim.study.streams import sensors_for, truth_for
@@ -611,8 +612,8 @@ def test_mean_wind_learned_with_gps_and_held_through_the_outage():
             _, truth, _ = truth_for(key, st)
             log = sensors_for(spec)
             inp = nav_inputs(truth, log, spec.control_delay_s, spec.sensors_told)
-            s0 = pl.start_for(spec, inp, log)
-            prob = pl.strapdown_problem(spec, inp, s0)
+            s0 = nv.start_for(spec, inp, log)
+            prob = nv.strapdown_problem(spec, inp, s0)
             res = prob.run()
             assert res.status == "ok"
             k0, t = s0.k0, inp.t

@@ -30,9 +30,19 @@ def arm(r) -> np.ndarray:
     return a
 
 
+def cross3(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """a × b row by row for (n, 3) or (3,) operands, written out (a₁b₂ − a₂b₁, a₂b₀ − a₀b₂,
+    a₀b₁ − a₁b₀): the arithmetic of :func:`numpy.cross`, bit for bit, without its per-call
+    overhead (these run at every guidance step of a filter in the loop)."""
+    a, b = np.asarray(a, dtype=np.float64), np.asarray(b, dtype=np.float64)
+    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
+    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
+    return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)
+
+
 def centripetal(w: np.ndarray, r: np.ndarray) -> np.ndarray:
     """ω × (ω × r) for rates ``w`` (n, 3) rad/s and one arm ``r`` (3,) m: (n, 3) m/s²."""
-    return np.cross(w, np.cross(w, r))
+    return cross3(w, cross3(w, r))
 
 
 def dv_offset(w: np.ndarray, dt: float | np.ndarray, r) -> np.ndarray:
@@ -47,7 +57,7 @@ def dv_offset(w: np.ndarray, dt: float | np.ndarray, r) -> np.ndarray:
     cen = centripetal(w, r)
     dt = np.asarray(dt, dtype=np.float64)
     dts = dt[1:, None] if dt.ndim else dt
-    out[1:] = np.cross(w[1:] - w[:-1], r) + 0.5 * dts * (cen[1:] + cen[:-1])
+    out[1:] = cross3(w[1:] - w[:-1], r) + 0.5 * dts * (cen[1:] + cen[:-1])
     return out
 
 
@@ -64,7 +74,7 @@ def flow_at(tas, alpha, beta, w: np.ndarray, r) -> tuple[np.ndarray, np.ndarray,
     a = np.asarray(alpha, dtype=np.float64)
     b = np.asarray(beta, dtype=np.float64)
     uvw = np.column_stack([V * np.cos(a) * np.cos(b), V * np.sin(b), V * np.sin(a) * np.cos(b)])
-    uvw = uvw + np.cross(np.asarray(w, dtype=np.float64), r)
+    uvw = uvw + cross3(w, r)
     Vr = np.linalg.norm(uvw, axis=1)
     return (
         Vr,

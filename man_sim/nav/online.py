@@ -128,12 +128,13 @@ class _Stepped:
         """The last step taken (0: none yet, the initial state)."""
         return self._k
 
-    def _next(self, t: np.ndarray, s: Sample) -> tuple[int, float]:
-        """The next step and its interval (s), checked: no step after a divergence, none past
-        the capacity, none that does not move time forward."""
+    def _next(self, t: np.ndarray, s: Sample, ahead: int = 0) -> tuple[int, float]:
+        """The next step (``ahead`` more for a block of samples) and its interval (s), checked:
+        no step after a divergence, none past the capacity, none that does not move time
+        forward."""
         if self._code:
             raise RuntimeError(f"the filter diverged at step {self._k_fail}: no further steps")
-        k = self._k + 1
+        k = self._k + 1 + ahead
         if k >= len(t):
             raise ValueError(f"step {k}: past the run's capacity of {len(t)} steps")
         if not s.t > t[k - 1]:
@@ -225,6 +226,27 @@ class OnlineStrapdown(_Stepped):
         )
         return self._done(k, s, int(code), int(kf), self._X, self._Pd)
 
+    def steps(self, samples: list[Sample]) -> Estimate:
+        """Fuse the samples of the next ``len(samples)`` steps in one kernel call and return
+        the estimate after the last: the estimates of :meth:`step` one by one, bit for bit
+        (the kernel's loop over a range of steps, the measurement rows from the rows they
+        read), at less cost per step (a filter in the flight loop fuses the ~5 steps of a
+        guidance interval at once)."""
+        if not samples:
+            raise ValueError("steps() needs at least one sample")
+        k0 = self._k + 1
+        for i, s in enumerate(samples):
+            k, _ = self._next(self._raw.t, s, i)
+            self._write(k, s)
+        k1 = k0 + len(samples)
+        self._measure(k0, k1)
+        su = self._su
+        code, kf = SD.strapdown_steps(
+            k0, k1, su.inp, su.model, su.cfg,
+            self._x, self._P, self._w, self._X, self._Pd, self._P9, self._INN,
+        )  # fmt: skip
+        return self._done(k1 - 1, samples[-1], int(code), int(kf), self._X, self._Pd)
+
     def result(self) -> ManResult:
         """The run so far, steps 0 .. :attr:`k`, as :func:`~man_sim.nav.man.run_strapdown`
         returns it for these samples."""
@@ -255,18 +277,20 @@ class OnlineStrapdown(_Stepped):
             v = getattr(s, n)
             getattr(raw, n)[k] = np.nan if v is None else v
 
-    def _measure(self, k: int) -> None:
-        """Row ``k`` of the kernel's measurement matrix, by
-        :func:`~man_sim.nav.man.measurement_matrix` on rows k − 2 .. k (the rows it reads)."""
+    def _measure(self, k: int, k1: int | None = None) -> None:
+        """Rows ``k`` … ``k1`` − 1 (default: row ``k``) of the kernel's measurement matrix, by
+        :func:`~man_sim.nav.man.measurement_matrix` on rows k − 2 .. k1 − 1 (the rows it
+        reads)."""
+        k1 = k + 1 if k1 is None else k1
         j = max(0, k - 2)
         raw = self._raw
         win = StrapdownInputs(
             *(
-                None if getattr(raw, f) is None else getattr(raw, f)[j : k + 1]
+                None if getattr(raw, f) is None else getattr(raw, f)[j:k1]
                 for f in StrapdownInputs.__dataclass_fields__
             )
         )
-        self._su.inp.z[k] = measurement_matrix(win, win.t, win.dv)[-1]
+        self._su.inp.z[k:k1] = measurement_matrix(win, win.t, win.dv)[k - j :]
 
 
 class OnlineThesis(_Stepped):
@@ -278,7 +302,7 @@ class OnlineThesis(_Stepped):
     required: a batch run derives them from the run's median step, which an online run cannot
     know). The filter takes the IMU as the GPS/INS EKF left it: each sample's increments less
     ``bias_accel``·dt and ``bias_gyro``·dt, the gyro as the interval-mean rate (Δθ − b_g dt)/dt,
-    as :func:`man_sim.study.pipeline.navigate` does for the batch run."""
+    as :func:`man_sim.study.navigation.navigate` does for the batch run."""
 
     def __init__(
         self,

@@ -56,7 +56,7 @@ def antenna_rows(att, rates, pos, vel, r) -> tuple[list[np.ndarray], list[np.nda
     r = lever.arm(r)
     cbn = euler_to_dcm_batch(att[:, 0], att[:, 1], att[:, 2])
     d = cbn @ r
-    dv = np.einsum("nij,nj->ni", cbn, np.cross(rates, r))
+    dv = np.einsum("nij,nj->ni", cbn, lever.cross3(rates, r))
     lat, lon, h = pos
     rn, re = radii(lat)
     pos = [lat + d[:, 0] / (rn + h), lon + d[:, 1] / ((re + h) * np.cos(lat)), h - d[:, 2]]

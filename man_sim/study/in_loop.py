@@ -7,7 +7,7 @@ instant the flight hands it the truth rows flown so far; it synthesises the samp
 (:class:`~man_sim.study.inputs.InputStream`) and steps the filter
 (:class:`~man_sim.nav.online.OnlineStrapdown`) over every step that is final. Each stage is the
 batch stage's own code fed in blocks, so the filter the aircraft flies on is, bit for bit, the
-filter :func:`man_sim.study.pipeline.navigate` runs afterwards over the same truth
+filter :func:`man_sim.study.navigation.navigate` runs afterwards over the same truth
 (``tests/test_in_loop.py``). The filter runs one IMU step behind the truth (10 ms at 100 Hz, the
 lever-arm compensation's look-ahead): the guidance reads the estimate of t_k − Δt.
 """
@@ -22,22 +22,29 @@ from man_sim.nav.man import StrapdownInputs
 from man_sim.nav.online import Estimate, OnlineStrapdown, sample_at
 from man_sim.nav.start import outage_step
 from man_sim.sensors.stream import SensorStream
-from man_sim.study.filter_setup import strapdown_plan, told_field
 from man_sim.study.inputs import InputStream
+from man_sim.study.navigation import (
+    online_for,
+    start_from,
+    strapdown_plan,
+    told_field,
+)
 from man_sim.study.runspec import RunSpec, sensor_seed
 
 
 class InLoop:
-    """The strapdown filter of ``spec`` online, fed by the flight (module docstring)."""
+    """The filter of ``spec`` online, fed by the flight (module docstring): a strapdown filter
+    from t = 0, INS alone and the thesis formulation from the GPS/INS solution at the outage (the
+    guidance flies on the truth before it)."""
 
     def __init__(self, spec: RunSpec):
         arch = spec.key.architecture
-        if arch.formulation != "strapdown":
+        if arch.name == "floor":
             raise ValueError(
-                f"guidance.arch: {arch.name!r} cannot fly the aircraft (only the strapdown "
-                "formulation's filters run in the loop)"
+                "guidance.arch: 'floor' cannot fly the aircraft (it is made from the true wind)"
             )
         self.spec = spec
+        self._strapdown = arch.formulation == "strapdown"
         self.filter: OnlineStrapdown | None = None
         self.last: Estimate | None = None
 
@@ -51,8 +58,10 @@ class InLoop:
         t = np.concatenate([[t_truth[0]], self.sensors.imu.t])
         self.inputs = inp = InputStream(t, t_truth, spec.control_delay_s, spec.sensors_told)
         k0 = outage_step(t, spec.outage_s)
+        self._k0 = k0 or 0  # where INS alone and the thesis formulation start
         self._truth0 = np.array([cols[c][0] for c in T.NAV])
-        self._plan = strapdown_plan(spec, t, self._truth0, k0 is not None, k0 or 0)
+        if self._strapdown:
+            self._plan = strapdown_plan(spec, t, self._truth0, k0 is not None, k0 or 0)
         self._mag = np.full_like(inp.mag, np.nan)
         gps = inp.gps if k0 is not None else np.full_like(inp.gps, np.nan)
         self._mn = told_field(spec)
@@ -69,18 +78,36 @@ class InLoop:
         if s is None:
             return self.last
         self._mag[s] = self.inputs.mag[s] / self._mn
-        for j in range(s.start, s.stop):
-            if j == 0:
-                arch, x0, tun, t_cons = self._plan
-                self.filter = OnlineStrapdown(
-                    arch, self.spec.airframe, x0, tun.p0**2, tun, sample_at(self.si, 0),
-                    len(self.si.t), self.spec.settings.sigma, t_consider=t_cons,
-                )  # fmt: skip
-            elif self.filter is not None and self.last is not None and self.last.status != "ok":
-                break  # a diverged filter takes no further step: the guidance keeps its last
-            else:
-                self.last = self.filter.step(sample_at(self.si, j))
+        if not self._strapdown:
+            for j in range(s.start, s.stop):
+                self._step_from_start(j)
+            return self.last
+        j0 = s.start
+        if j0 == 0:
+            arch, x0, tun, t_cons = self._plan
+            self.filter = OnlineStrapdown(
+                arch, self.spec.airframe, x0, tun.p0**2, tun, sample_at(self.si, 0),
+                len(self.si.t), self.spec.settings.sigma, t_consider=t_cons,
+            )  # fmt: skip
+            j0 = 1
+        if j0 < s.stop and (self.last is None or self.last.status == "ok"):
+            # a diverged filter takes no further step: the guidance keeps its last estimate
+            self.last = self.filter.steps([sample_at(self.si, j) for j in range(j0, s.stop)])
         return self.last
+
+    def _step_from_start(self, j: int) -> None:
+        """INS alone and the thesis formulation: nothing before the outage step (the guidance
+        flies on the truth while GPS is up), there the GPS/INS EKF over the steps so far
+        (:func:`~man_sim.study.navigation.start_from`) and the filter of
+        :func:`~man_sim.study.navigation.online_for`, then a step per step."""
+        if j < self._k0:
+            return
+        if j == self._k0:
+            inp = self.inputs
+            st = start_from(self.spec, inp.t, inp.dv, inp.dth, self._truth0, self.sensors.log())
+            self.filter, _ = online_for(self.spec, inp, st)
+        elif self.last is None or self.last.status == "ok":
+            self.last = self.filter.step(sample_at(self.si, j))
 
     def nav(self, cols, k: int) -> tuple[float, float, float, float, float] | None:
         """What the guidance reads at truth row ``k``: (lat, lon rad, h m, vN, vE m/s) of the

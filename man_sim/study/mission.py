@@ -24,6 +24,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pandas as pd
 from scipy.stats import binomtest
 
 #: The error thresholds of the ``rtl_t{thr}_s`` metrics (m).
@@ -137,3 +138,64 @@ def wilson_interval(k: int, n: int, level: float = 0.95) -> tuple[float, float]:
         return math.nan, math.nan
     ci = binomtest(int(k), int(n)).proportion_ci(confidence_level=level, method="wilson")
     return float(ci.low), float(ci.high)
+
+
+def rtl_table(runs: pd.DataFrame) -> pd.DataFrame:
+    """The pass rates of a return-to-launch study, one row per (architecture, IMU grade) and
+    every other axis that varies: runs, passes, the pass rate with its 95 % Wilson interval
+    (%), the mean and 90th percentile of the miss distance ``rtl_miss_m`` and of the largest
+    error ``rtl_max_err_m`` (m), and the median time to 150 m (s; never reached counts as the
+    sortie's end). A run that failed (crashed, diverged, error) counts as a fail."""
+    if "rtl_pass" not in runs:
+        return pd.DataFrame()
+    by = [c for c in ("scenario", "architecture", "imu_grade", "aiding", "truth", "vdm_error")
+          if c in runs and (c in ("architecture", "imu_grade") or runs[c].nunique() > 1)]  # fmt: skip
+    out = []
+    for key, g in runs.groupby(by, sort=False):
+        n = len(g)
+        k = int(g["rtl_pass"].fillna(False).astype(bool).sum())
+        lo, hi = wilson_interval(k, n)
+        miss, worst = g["rtl_miss_m"].astype(float), g["rtl_max_err_m"].astype(float)
+        t150 = g["rtl_t150_s"].astype(float).fillna(g["t_end"].astype(float) - g["t_start"])
+        out.append(
+            dict(zip(by, key if isinstance(key, tuple) else (key,), strict=True))
+            | {
+                "runs": n,
+                "passed": k,
+                "pass_%": 100.0 * k / n,
+                "wilson95_lo_%": 100.0 * lo,
+                "wilson95_hi_%": 100.0 * hi,
+                "limit_m": float(g["rtl_limit_m"].iloc[0]),
+                "miss_mean_m": float(miss.mean()),
+                "miss_p90_m": float(miss.quantile(0.9)),
+                "max_err_mean_m": float(worst.mean()),
+                "max_err_p90_m": float(worst.quantile(0.9)),
+                "t150_median_s": float(t150.median()),
+            }
+        )
+    return pd.DataFrame(out)
+
+
+def rtl_markdown(table: pd.DataFrame) -> str:
+    """:func:`rtl_table` as a Markdown table: pass k/n and the rate with its interval."""
+    axes = [c for c in table.columns if c not in _NUMERIC]
+    head = [*axes, "pass (k/n)", "pass rate [95 % Wilson]", "limit", "miss mean / p90",
+            "max error mean / p90", "t to 150 m (median)"]  # fmt: skip
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for _, r in table.iterrows():
+        cells = [str(r[a]) for a in axes] + [
+            f"{int(r['passed'])}/{int(r['runs'])}",
+            f"{r['pass_%']:.0f} % [{r['wilson95_lo_%']:.0f}, {r['wilson95_hi_%']:.0f}]",
+            f"{r['limit_m']:.0f} m",
+            f"{r['miss_mean_m']:.0f} / {r['miss_p90_m']:.0f} m",
+            f"{r['max_err_mean_m']:.0f} / {r['max_err_p90_m']:.0f} m",
+            f"{r['t150_median_s']:.0f} s",
+        ]
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
+_NUMERIC = (
+    "runs", "passed", "pass_%", "wilson95_lo_%", "wilson95_hi_%", "limit_m", "miss_mean_m",
+    "miss_p90_m", "max_err_mean_m", "max_err_p90_m", "t150_median_s",
+)  # fmt: skip

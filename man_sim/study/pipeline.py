@@ -39,22 +39,21 @@ import pandas as pd
 from man_sim.core.earth import local_ne
 from man_sim.core.seeds import child
 from man_sim.nav import layout as L
-from man_sim.nav.floor import air_data_floor
-from man_sim.nav.gpsins import GpsInsNoise, gps_inputs
-from man_sim.nav.ins import gyro_rates, run_ins
-from man_sim.nav.man import ManInputs, StrapdownInputs, run_man, run_strapdown
-from man_sim.nav.online import OnlineFilter, OnlineIns, OnlineStrapdown, OnlineThesis, sample_at
-from man_sim.nav.registry import Architecture
-from man_sim.nav.start import Start, start_state
-from man_sim.nav.tuning import Tuning, thesis_tuning
+from man_sim.nav.start import Start
 from man_sim.study import fidelity, metrics
-from man_sim.study.filter_setup import strapdown_plan, told_field
 from man_sim.study.inputs import NavInputs, nav_inputs
 from man_sim.study.keys import RunKey, Settings, root_seed
 from man_sim.study.mission import rtl_metrics
-from man_sim.study.runspec import RunSpec, flight_seed, resolve, sysid_key
+from man_sim.study.navigation import NavOut, navigate, start_for
+from man_sim.study.runspec import RunSpec, flight_seed, resolve, scenario_for, sysid_key
 from man_sim.study.streams import sensors_for, truth_for
 from man_sim.study.sysid import identify_run
+
+#: The true and estimated tracks (north, east m about the site) a return-to-launch run adds to
+#: its series (:func:`rtl_row`), for the track plots.
+TRACK_COLUMNS: tuple[str, ...] = ("true_n", "true_e", "est_n", "est_e")
+#: The final loiter over home the RTL metrics take the miss distance over (s).
+RTL_LOITER_S = 300.0
 
 #: Columns of a run's 1 Hz error series (the sweep's ``series.parquet``).
 SERIES_COLUMNS: tuple[str, ...] = (
@@ -86,20 +85,17 @@ def resolve_run(key: RunKey, settings: Settings) -> RunSpec:
     return resolve(key, settings, identified=ident)
 
 
-def start_for(spec: RunSpec, inp: NavInputs, log) -> Start:
-    """Where INS alone and the filters start (:func:`man_sim.nav.start.start_state`), with the
-    GPS/INS EKF tuned to the nominal grade and GPS."""
-    noise = GpsInsNoise.from_grade(spec.grade_nominal, spec.sensors_nominal.gps)
-    return start_state(inp.t, inp.dv, inp.dth, inp.truth9[0], spec.outage_s, gps_inputs(log), noise)
-
-
 # --------------------------------------------------------------------------- sweep tasks
 
 
 def fly_task(key: RunKey, settings: Settings) -> tuple[str, str, str]:
     """A sweep worker's flight: the truth of ``key`` flown (or found in the cache); returns
-    (scenario, status, message). Never raises (a failure is reported per run later)."""
+    (scenario, status, message). Never raises (a failure is reported per run later). A sortie
+    flown on a filter's estimate (``guidance: {source: nav}``) is flown by each of its runs, as
+    it depends on the filter: skipped here."""
     try:
+        if scenario_for(key, settings)[0].guidance.source == "nav":
+            return key.scenario, "ok", "flown per run (guidance: nav)"
         _, truth, _ = truth_for(key, settings)
         return key.scenario, truth.meta.get("status", "ok"), truth.meta.get("message", "")
     except Exception as exc:  # reported per run later, as a row with status error
@@ -123,20 +119,6 @@ class RunResult:
     row: dict
     series: pd.DataFrame
     nav: pd.DataFrame | None = None
-
-
-@dataclass
-class NavOut:
-    """What a navigation run hands back, from the outage (step ``k0``) on: ``est`` (N−k0, 9),
-    ``p_diag`` (N−k0, ≥9) or None, ``P9`` (K, 9, 9) the navigation block of P at the steps
-    ``p9_steps`` (absolute step indices) or None, status and message."""
-
-    est: np.ndarray
-    p_diag: np.ndarray | None
-    status: str
-    message: str
-    P9: np.ndarray | None = None
-    p9_steps: np.ndarray | None = None
 
 
 def _fail_row(row: dict, status: str, message: str) -> dict:
@@ -243,25 +225,28 @@ def _reduce(
         idx = None if out.P9 is None else out.p9_steps - k0
         cons, nees_t = metrics.consistency(t, out.est, truth9, out.p_diag, (w0, w1), out.P9, idx)
         row.update(cons)
-    row.update(rtl_row(spec, t, out.est, truth9))
+    rtl, tracks = rtl_row(spec, t, out.est, truth9)
+    row.update(rtl)
     row["status"] = out.status
     row["message"] = out.message
-    err = err.assign(nees=nees_t)
-    ser = metrics.decimate(err[list(SERIES_COLUMNS[1:])])
+    err = err.assign(nees=nees_t, **tracks)
+    ser = metrics.decimate(err[list(SERIES_COLUMNS[1:]) + list(tracks)])
     ser.insert(0, "run_id", row["run_id"])
     nav = _solution_frame(t, out.est, out.p_diag, err, truth9) if keep_solution else None
     row["wall_s"] = time.perf_counter() - wall0
     return RunResult(row, ser, nav)
 
 
-def rtl_row(spec: RunSpec, t: np.ndarray, est: np.ndarray, truth9: np.ndarray) -> dict:
+def rtl_row(spec: RunSpec, t: np.ndarray, est: np.ndarray, truth9: np.ndarray):
     """The mission metrics of a return-to-launch sortie (:func:`man_sim.study.mission.rtl_metrics`,
-    GPS cut at the outage, home the site origin), with the autotest's limit: 150 m for a filter
-    with airspeed rows, 300 m without. Empty for a sortie without an ``rtl`` command."""
+    GPS cut at the outage, home the site origin, the loiter the last 300 s or what the sortie
+    has after the RTL), with the autotest's limit: 150 m for a filter with airspeed rows, 300 m
+    without; and the true and estimated tracks (north/east m, :data:`TRACK_COLUMNS`) for the
+    series. Empty for a sortie without an ``rtl`` command."""
     sc = spec.scenario
     rtl = [c for c in sc.pilot if c.cmd == "rtl"]
-    if not rtl or spec.outage_s is None or not np.isfinite(est).all():
-        return {}
+    if not rtl or spec.outage_s is None:
+        return {}, {}
     site = sc.site
     lat0, lon0 = math.radians(site.lat_deg), math.radians(site.lon_deg)
     ne = [
@@ -269,186 +254,15 @@ def rtl_row(spec: RunSpec, t: np.ndarray, est: np.ndarray, truth9: np.ndarray) -
         for x in (truth9, est)
     ]
     arch = spec.key.architecture
-    limit = 150.0 if {"air", "pitot"} & set(arch.rows) else 300.0
-    m = rtl_metrics(t, ne[0], ne[1], spec.outage_s, rtl[0].t, limit_m=limit)
+    limit = 150.0 if {"air", "pitot"} & set(arch.rows) or arch.name == "floor" else 300.0
+    loiter = min(RTL_LOITER_S, float(t[-1]) - rtl[0].t)
+    m = rtl_metrics(t, ne[0], ne[1], spec.outage_s, rtl[0].t, limit_m=limit, loiter_s=loiter)
     m["rtl_limit_m"] = limit
     m["guidance"] = sc.guidance.source
-    return m
-
-
-# --------------------------------------------------------------------------- navigation
-
-
-def navigate(spec: RunSpec, inp: NavInputs, st: Start) -> NavOut:
-    """The run's navigation from the outage step ``st.k0`` on (:class:`NavOut`)."""
-    arch = spec.key.architecture
-    k0 = st.k0
-    t = inp.t[k0:]
-    dtv = np.diff(t, prepend=t[0])
-    if arch.name == "floor":
-        return NavOut(air_data_floor(inp.t, inp.truth9, inp.wind, k0), None, "ok", "")
-    if arch.name == "ins":
-        dv = inp.dv[k0:] - st.bias_accel * dtv[:, None]
-        dth = inp.dth[k0:] - st.bias_gyro * dtv[:, None]
-        est = run_ins(st.x9, t, dv, dth)
-        ok = np.isfinite(est).all()
-        return NavOut(est, None, "ok" if ok else "diverged", "" if ok else "non-finite INS state")
-    if arch.formulation == "strapdown":
-        res = strapdown_problem(spec, inp, st).run()
-        every = int(res.meta["p9_every"])
-        steps = np.arange(0, len(inp.t), every)
-        keep = steps >= k0
-        return NavOut(
-            res.x[k0:, : L.NAV], res.P_diag[k0:], res.status, res.message, res.P9[keep], steps[keep]
-        )
-    dv = inp.dv[k0:] - st.bias_accel * dtv[:, None]
-    dth = inp.dth[k0:] - st.bias_gyro * dtv[:, None]
-    gyro = gyro_rates(t, dth)
-    mi = ManInputs(
-        t,
-        dv,
-        gyro,
-        inp.controls[k0:],
-        inp.rho[k0:],
-        inp.tas[k0:],
-        inp.alpha[k0:],
-        inp.beta[k0:],
-        inp.h[k0:],
+    tracks = dict(
+        zip(TRACK_COLUMNS, (ne[0][:, 0], ne[0][:, 1], ne[1][:, 0], ne[1][:, 1]), strict=True)
     )
-    q, r = thesis_tuning(spec.settings.tuning, float(np.median(np.diff(t))))
-    r = r * spec.key.r_scale
-    x0 = np.concatenate([st.x9, gyro[1] if len(t) > 1 else np.zeros(3)])
-    a, b, kp = spec.settings.sigma
-    res = run_man(
-        mi,
-        arch.name,
-        spec.airframe,
-        x0,
-        st.P0,
-        q=q,
-        r=r,
-        tune=spec.settings.tuning,
-        alpha=a,
-        beta=b,
-        kappa=kp,
-    )
-    return NavOut(res.x[:, : L.NAV], res.P_diag, res.status, res.message)
-
-
-@dataclass
-class StrapdownProblem:
-    """Everything one strapdown run needs, as :func:`man_sim.nav.man.run_strapdown` takes it."""
-
-    inputs: StrapdownInputs
-    arch: Architecture
-    airframe: object
-    x0: np.ndarray
-    P0: np.ndarray
-    tuning: Tuning
-    sigma: tuple[float, float, float]
-    t_consider: float
-
-    def run(self):
-        return run_strapdown(
-            self.inputs,
-            self.arch,
-            self.airframe,
-            self.x0,
-            self.P0,
-            self.tuning,
-            self.sigma,
-            t_consider=self.t_consider,
-        )
-
-    def online(self) -> OnlineStrapdown:
-        """The same run as :meth:`run`, to be stepped a sample at a time: fed
-        ``sample_at(self.inputs, k)`` for k = 1, 2, … it gives :meth:`run`'s rows bit for bit
-        (:mod:`man_sim.nav.online`)."""
-        return OnlineStrapdown(
-            self.arch,
-            self.airframe,
-            self.x0,
-            self.P0,
-            self.tuning,
-            sample_at(self.inputs, 0),
-            len(self.inputs.t),
-            self.sigma,
-            t_consider=self.t_consider,
-        )
-
-
-def strapdown_inputs(spec: RunSpec, inp: NavInputs, st: Start) -> StrapdownInputs:
-    """The run's sensors as the filters take them (:class:`~man_sim.nav.man.StrapdownInputs`,
-    from t = 0): raw increments, every aiding row, the magnetometer over the told Earth field's
-    magnitude, and GPS only when the sortie has a GPS phase."""
-    mn = told_field(spec)
-    # a sortie without a GPS outage is GPS-denied from t = 0 for every filter (the scenario
-    # contract, :class:`man_sim.flight.scenario.Gps`): the GPS rows see no sample
-    gps = inp.gps if st.gps_start else np.full_like(inp.gps, np.nan)
-    return StrapdownInputs(
-        inp.t,
-        inp.dv,
-        inp.dth,
-        inp.controls,
-        inp.rho,
-        inp.tas,
-        inp.alpha,
-        inp.beta,
-        inp.h,
-        inp.mag / mn,
-        gps,
-    )
-
-
-def strapdown_problem(spec: RunSpec, inp: NavInputs, st: Start) -> StrapdownProblem:
-    """The strapdown run of ``spec`` from t = 0: raw increments (the filter calibrates the IMU
-    itself while GPS is up; consider blocks freeze at the outage), all sensor rows
-    (:func:`strapdown_inputs`) and :func:`strapdown_plan`'s start and tuning."""
-    arch, x0, tun, t_cons = strapdown_plan(spec, inp.t, inp.truth9[0], st.gps_start, st.k0)
-    si = strapdown_inputs(spec, inp, st)
-    return StrapdownProblem(
-        si, arch, spec.airframe, x0, tun.p0**2, tun, spec.settings.sigma, t_cons
-    )
-
-
-def online_for(spec: RunSpec, inp: NavInputs, st: Start) -> tuple[OnlineFilter, int]:
-    """The run's filter online (:mod:`man_sim.nav.online`) and the step it starts at: a
-    strapdown filter from t = 0, the thesis formulation and INS alone from the outage step
-    ``st.k0`` with the GPS/INS EKF's solution and bias estimates, as :func:`navigate` runs them.
-    Fed ``sample_at(strapdown_inputs(spec, inp, st), k)`` from the next step on, it gives
-    :func:`navigate`'s estimates bit for bit (``tests/test_online.py``)."""
-    arch = spec.key.architecture
-    if arch.formulation == "strapdown":
-        return strapdown_problem(spec, inp, st).online(), 0
-    k0 = st.k0
-    first = sample_at(strapdown_inputs(spec, inp, st), k0)
-    cap = len(inp.t) - k0
-    if arch.name == "ins":
-        return OnlineIns(st.x9, first, cap, st.bias_accel, st.bias_gyro), k0
-    if arch.formulation != "thesis":
-        raise ValueError(f"{arch.name!r} has no online filter (formulation {arch.formulation})")
-    t = inp.t[k0:]
-    q, r = thesis_tuning(spec.settings.tuning, float(np.median(np.diff(t))))
-    dth1 = inp.dth[k0 + 1] - st.bias_gyro * (t[1] - t[0])
-    x0 = np.concatenate([st.x9, dth1 / (t[1] - t[0])])
-    a, b, kp = spec.settings.sigma
-    f = OnlineThesis(
-        arch.name,
-        spec.airframe,
-        x0,
-        st.P0,
-        first,
-        cap,
-        q,
-        r * spec.key.r_scale,
-        spec.settings.tuning,
-        a,
-        b,
-        kp,
-        bias_accel=st.bias_accel,
-        bias_gyro=st.bias_gyro,
-    )
-    return f, k0
+    return m, tracks
 
 
 def _solution_frame(t, est, p_diag, err, truth9) -> pd.DataFrame:

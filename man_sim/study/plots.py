@@ -380,6 +380,7 @@ PLOTS: tuple[str, ...] = (
     "bars_per_grade",
     "nees_vs_time",
     "drift_vs_outage",
+    "rtl_tracks",
 )
 
 
@@ -403,6 +404,9 @@ def figures(
         yield from nees_vs_time(runs, series, by)
     elif which == "drift_vs_outage":
         yield from drift_vs_outage(runs, series, by, threshold_m)
+    elif which == "rtl_tracks":
+        if series is not None:
+            yield from rtl_tracks(runs, series)
     else:
         raise ValueError(f"unknown plot {which!r}; choose from {sorted(PLOTS)}")
 
@@ -506,3 +510,38 @@ def identification_figure(run) -> Figure:
     fig.suptitle(f"{res.airframe.name}: equation-error identification ({res.source} data)")
     fig.tight_layout()
     return fig
+
+
+def rtl_tracks(runs: pd.DataFrame, series: pd.DataFrame) -> Iterator[tuple[str, Figure]]:
+    """``rtl_tracks`` — the true (solid) and estimated (dashed) ground tracks, north against
+    east (m about home, the cross), of the worst and the median run by ``rtl_max_err_m`` of each
+    architecture, one panel per architecture and one figure per IMU grade; the circles are the
+    150 m and 300 m limits about home."""
+    if "rtl_pass" not in runs or "true_n" not in series:
+        return
+    for grade, g in runs.groupby("imu_grade", sort=False):
+        archs = list(dict.fromkeys(g["architecture"]))
+        fig = Figure(figsize=(4.2 * len(archs), 4.4))
+        for i, arch in enumerate(archs):
+            ax = fig.add_subplot(1, len(archs), i + 1)
+            ga = g[g["architecture"] == arch].sort_values("rtl_max_err_m", na_position="last")
+            picks = {"median": ga.iloc[(len(ga) - 1) // 2], "worst": ga.iloc[-1]}
+            for (label, r), color in zip(picks.items(), ("tab:blue", "tab:red"), strict=True):
+                s = series[series["run_id"] == r["run_id"]]
+                ax.plot(s["true_e"], s["true_n"], color=color, lw=1.0,
+                        label=f"{label}: true ({r['rtl_max_err_m']:.0f} m)")  # fmt: skip
+                ax.plot(s["est_e"], s["est_n"], color=color, lw=1.0, ls="--",
+                        label=f"{label}: estimate")  # fmt: skip
+            for rad in (150.0, 300.0):
+                a = np.linspace(0, 2 * np.pi, 181)
+                ax.plot(rad * np.sin(a), rad * np.cos(a), color="0.6", lw=0.6, ls=":")
+            ax.plot(0, 0, "k+", ms=10)
+            ax.set_aspect("equal", adjustable="datalim")
+            ax.set_title(f"{arch} — {int(ga['rtl_pass'].sum())}/{len(ga)} pass")
+            ax.set_xlabel("east (m)")
+            if i == 0:
+                ax.set_ylabel("north (m)")
+            ax.legend(fontsize=7, loc="best")
+        fig.suptitle(f"Return to launch through GPS denial, {grade} IMU")
+        fig.tight_layout()
+        yield f"rtl_tracks_{grade}", fig

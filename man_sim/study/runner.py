@@ -40,7 +40,7 @@ from tqdm import tqdm
 from man_sim.core.errors import ConfigError
 from man_sim.core.provenance import record
 from man_sim.flight.cache import cache_path
-from man_sim.study import never_hurts, sensitivity
+from man_sim.study import mission, never_hurts, sensitivity
 from man_sim.study.design import samples_of
 from man_sim.study.keys import RunKey
 from man_sim.study.pipeline import fly_task, run_task
@@ -390,6 +390,14 @@ def finish(outdir: Path, study: Study, order: list[str], manifest: dict) -> dict
     )
     tables += write_outage_tables(runs, series, outdir / "tables", study.outputs)
     sections: list[str] = []
+    rtl = mission.rtl_table(runs) if len(runs) else pd.DataFrame()
+    if len(rtl):  # a return-to-launch study: pass rates, miss distances
+        (outdir / "tables").mkdir(parents=True, exist_ok=True)
+        md = mission.rtl_markdown(rtl)
+        rtl.to_csv(outdir / "tables" / "rtl.csv", index=False)
+        (outdir / "tables" / "rtl.md").write_text(md)
+        tables += [outdir / "tables" / "rtl.csv", outdir / "tables" / "rtl.md"]
+        sections.append("## Return to launch through GPS denial\n\n" + md)
     if study.design.method != "grid":
         design, params, X = samples_of(study.design_json())
         pb = {

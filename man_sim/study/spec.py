@@ -175,6 +175,7 @@ class Outputs(Strict):
             "bars_per_grade",
             "nees_vs_time",
             "drift_vs_outage",
+            "rtl_tracks",
         ]
     ] = Field(default_factory=lambda: list(PLOTS))
 
