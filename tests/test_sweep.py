@@ -409,3 +409,58 @@ def test_failing_runs_are_rows(tmp_path):
     assert (man.status == "diverged").all() and man.message.str.contains("t = ").all()
     assert (runs[runs.architecture == "ins"].status == "ok").all()
     assert "diverged" in (out / "report.md").read_text()
+
+
+RTL = """\
+name: rtl_tiny
+scenarios: [rtl_denied]
+seeds: 1
+study_seed: 7
+duration_s: 170
+grid:
+  architecture: [ins, full]
+  imu_grade: [tactical]
+  aiding: [calibrated]
+outputs:
+  tables: [imu_grade]
+  plots: [rtl_tracks]
+"""
+
+
+@pytest.mark.slow
+def test_runs_flown_on_the_estimate_are_deterministic_and_resume(tmp_path):
+    """Issue 22: rows whose sortie the run's own filter flies (``guidance: {source: nav}``)
+    are the same numbers with 1 or 2 workers, on dask, and after a kill and a resume."""
+    distributed = pytest.importorskip("distributed")
+    p = tmp_path / "rtl_tiny.yaml"
+    p.write_text(RTL)
+    cols = ["status", "hpos_drift", "vel_drift", "rtl_max_err_m", "rtl_miss_m", "rtl_pass"]
+    outs = {}
+    for name, args in (("j1", ["--jobs", "1"]), ("j2", ["--jobs", "2"])):
+        outs[name] = tmp_path / name
+        assert sweep_main([str(p), "--out", str(outs[name]), "-q", *args]) == 0
+    cluster = distributed.LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None
+    )
+    try:
+        outs["dask"] = tmp_path / "dask"
+        args = ["--backend", "dask", "--scheduler", cluster.scheduler_address]
+        assert sweep_main([str(p), "--out", str(outs["dask"]), "-q", *args]) == 0
+    finally:
+        cluster.close()
+    out = tmp_path / "killed"
+    rc, _, _ = _sweep_stopped(p, out, jobs=1, stop_at=1, how="kill")
+    assert rc == -signal.SIGKILL and len(list((out / "runs").glob("*.json"))) == 1
+    assert sweep_main(["--resume", str(out), "-q", "--jobs", "2"]) == 0
+    outs["resumed"] = out
+
+    def rows(o):
+        return pd.read_parquet(o / "runs.parquet").set_index("run_id").sort_index()[cols]
+
+    ref = rows(outs["j1"])
+    assert len(ref) == 2 and (ref["status"] == "ok").all()
+    assert (ref["rtl_max_err_m"] > 0).all()
+    for name in ("j2", "dask", "resumed"):
+        pd.testing.assert_frame_equal(rows(outs[name]), ref, check_exact=True)
+    assert (outs["j1"] / "tables" / "rtl.md").read_text().count("|") > 10
+    assert (outs["j1"] / "plots" / "rtl_tracks_tactical.png").is_file()

@@ -88,7 +88,10 @@ def sensors_for(spec: RunSpec | RunKey, settings: Settings | None = None):
     if isinstance(spec, RunKey):  # the sensors do not depend on where the VDM comes from
         key = dataclasses.replace(spec, vdm_source="file")
         spec = resolve(key, settings if settings is not None else Settings())
-    k = (spec.key.sensors(), spec.sensor_sample, spec.settings)
+    # a sortie flown on a filter's estimate has a truth per filter, and so a log per filter
+    sc = spec.scenario
+    flown_by = guided_key(spec.key, sc).architecture.name if sc.guidance.source == "nav" else ""
+    k = (spec.key.sensors(), spec.sensor_sample, spec.settings, flown_by)
     log = _SENSOR_CACHE.get(k)
     if log is None:
         _, truth, _ = truth_for(spec.key, spec.settings)
