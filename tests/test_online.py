@@ -56,6 +56,33 @@ def test_online_equals_batch_bit_for_bit(arch, grade):
     assert np.array_equal(est.x, batch.x[n - 1]) and np.array_equal(est.p_diag, batch.P_diag[n - 1])
 
 
+def test_a_block_of_steps_is_the_steps_one_by_one():
+    """``OnlineStrapdown.steps`` (a guidance interval's samples in one kernel call, as the filter
+    in the flight loop takes them) gives the batch run bit for bit, in ragged blocks."""
+    key = RunKey(
+        "racetrack_outage",
+        0,
+        "full",
+        "industrial",
+        0.0,
+        "moderate",
+        aiding="calibrated",
+        truth="nonlinear",
+    )
+    spec, _, inp, start = strapdown_setup(key, SHORT)
+    prob = nv.strapdown_problem(spec, inp, start)
+    batch, si, f = prob.run(), prob.inputs, prob.online()
+    k, sizes = 1, [5, 1, 7, 3, 250, 2]
+    while k < STEPS:
+        b = min(sizes[k % len(sizes)], STEPS - k)
+        est = f.steps([sample_at(si, j) for j in range(k, k + b)])
+        k += b
+        assert est.t == si.t[k - 1]
+    _assert_same(batch, f.result(), STEPS)
+    with pytest.raises(ValueError, match="at least one"):
+        f.steps([])
+
+
 def test_online_steps_refuse_bad_samples():
     """A sample out of time order, and a step past the capacity, are errors naming the step."""
     key = RunKey("racetrack_outage", 0, "baseline", "industrial", 0.0, "calm")

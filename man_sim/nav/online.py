@@ -242,9 +242,19 @@ class OnlineStrapdown(_Stepped):
         self._measure(k0, k1)
         su = self._su
         code, kf = SD.strapdown_steps(
-            k0, k1, su.inp, su.model, su.cfg,
-            self._x, self._P, self._w, self._X, self._Pd, self._P9, self._INN,
-        )  # fmt: skip
+            k0,
+            k1,
+            su.inp,
+            su.model,
+            su.cfg,
+            self._x,
+            self._P,
+            self._w,
+            self._X,
+            self._Pd,
+            self._P9,
+            self._INN,
+        )
         return self._done(k1 - 1, samples[-1], int(code), int(kf), self._X, self._Pd)
 
     def result(self) -> ManResult:

@@ -225,9 +225,7 @@ class SensorStream:
         out = SensorLog(meta=dict(self.meta))
         for sensor, names in _FIELDS.items():
             chunks = self._chunks[sensor]
-            if getattr(self, sensor) is None or (not chunks and sensor == "mag"):
-                continue
-            if not chunks:
+            if not chunks:  # disabled, or no sample yet: the SensorLog's empty default
                 continue
             for i, name in enumerate(names):
                 parts = [c[i] for c in chunks]

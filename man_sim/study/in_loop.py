@@ -66,9 +66,18 @@ class InLoop:
         gps = inp.gps if k0 is not None else np.full_like(inp.gps, np.nan)
         self._mn = told_field(spec)
         self.si = StrapdownInputs(
-            t, inp.dv, inp.dth, inp.controls, inp.rho, inp.tas, inp.alpha, inp.beta, inp.h,
-            self._mag, gps,
-        )  # fmt: skip
+            t,
+            inp.dv,
+            inp.dth,
+            inp.controls,
+            inp.rho,
+            inp.tas,
+            inp.alpha,
+            inp.beta,
+            inp.h,
+            self._mag,
+            gps,
+        )
 
     def estimate(self, cols, k: int, last: bool = False) -> Estimate | None:
         """The filter after every step that truth rows 0..``k`` make final (None before its
@@ -86,9 +95,16 @@ class InLoop:
         if j0 == 0:
             arch, x0, tun, t_cons = self._plan
             self.filter = OnlineStrapdown(
-                arch, self.spec.airframe, x0, tun.p0**2, tun, sample_at(self.si, 0),
-                len(self.si.t), self.spec.settings.sigma, t_consider=t_cons,
-            )  # fmt: skip
+                arch,
+                self.spec.airframe,
+                x0,
+                tun.p0**2,
+                tun,
+                sample_at(self.si, 0),
+                len(self.si.t),
+                self.spec.settings.sigma,
+                t_consider=t_cons,
+            )
             j0 = 1
         if j0 < s.stop and (self.last is None or self.last.status == "ok"):
             # a diverged filter takes no further step: the guidance keeps its last estimate

@@ -194,8 +194,9 @@ class InputStream:
     (:meth:`add`). Step k is final once the IMU sample of step k + 1 is in: the lever-arm
     compensation takes the rate at t_k from the mean rates of steps k and k + 1
     (:func:`at_step_ends`), so the filter runs one IMU step (10 ms at 100 Hz) behind the sensors.
-    :meth:`final` gives the steps made final since the last call; at the end of the flight
-    :meth:`close` makes the last step final (with its own mean, as :func:`at_step_ends` does)."""
+    :meth:`final` gives the steps made final since the last call; at the end of the flight,
+    ``final(cols, last=True)`` makes the last step final too (with its own mean rate, as
+    :func:`at_step_ends` does). Rows not final yet hold placeholders: read only final rows."""
 
     def __init__(self, t: np.ndarray, t_truth: np.ndarray, control_delay_s: float, told=None):
         self.t = np.asarray(t, float)
@@ -208,10 +209,9 @@ class InputStream:
             if told is not None
             else (np.zeros(3), np.zeros(3))
         )
-        nan = np.full
         self.dv, self.dth = np.zeros((n, 3)), np.zeros((n, 3))
-        self.tas, self.alpha, self.beta, self.h = (nan(n, np.nan) for _ in range(4))
-        self.mag, self.gps = nan((n, 3), np.nan), nan((n, len(GPS_FIELDS)), np.nan)
+        self.tas, self.alpha, self.beta, self.h = (np.full(n, np.nan) for _ in range(4))
+        self.mag, self.gps = np.full((n, 3), np.nan), np.full((n, len(GPS_FIELDS)), np.nan)
         self.controls, self.rho = np.empty((n, 4)), np.empty(n)
         self._imu = 0  # IMU samples in (steps 1 … _imu)
         self._done = 0  # steps made final (0 … _done − 1)

@@ -148,8 +148,11 @@ def rtl_table(runs: pd.DataFrame) -> pd.DataFrame:
     sortie's end). A run that failed (crashed, diverged, error) counts as a fail."""
     if "rtl_pass" not in runs:
         return pd.DataFrame()
-    by = [c for c in ("scenario", "architecture", "imu_grade", "aiding", "truth", "vdm_error")
-          if c in runs and (c in ("architecture", "imu_grade") or runs[c].nunique() > 1)]  # fmt: skip
+    by = [
+        c
+        for c in ("scenario", "architecture", "imu_grade", "aiding", "truth", "vdm_error")
+        if c in runs and (c in ("architecture", "imu_grade") or runs[c].nunique() > 1)
+    ]
     out = []
     for key, g in runs.groupby(by, sort=False):
         n = len(g)
@@ -179,8 +182,15 @@ def rtl_table(runs: pd.DataFrame) -> pd.DataFrame:
 def rtl_markdown(table: pd.DataFrame) -> str:
     """:func:`rtl_table` as a Markdown table: pass k/n and the rate with its interval."""
     axes = [c for c in table.columns if c not in _NUMERIC]
-    head = [*axes, "pass (k/n)", "pass rate [95 % Wilson]", "limit", "miss mean / p90",
-            "max error mean / p90", "t to 150 m (median)"]  # fmt: skip
+    head = [
+        *axes,
+        "pass (k/n)",
+        "pass rate [95 % Wilson]",
+        "limit",
+        "miss mean / p90",
+        "max error mean / p90",
+        "t to 150 m (median)",
+    ]
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for _, r in table.iterrows():
         cells = [str(r[a]) for a in axes] + [
@@ -196,6 +206,15 @@ def rtl_markdown(table: pd.DataFrame) -> str:
 
 
 _NUMERIC = (
-    "runs", "passed", "pass_%", "wilson95_lo_%", "wilson95_hi_%", "limit_m", "miss_mean_m",
-    "miss_p90_m", "max_err_mean_m", "max_err_p90_m", "t150_median_s",
-)  # fmt: skip
+    "runs",
+    "passed",
+    "pass_%",
+    "wilson95_lo_%",
+    "wilson95_hi_%",
+    "limit_m",
+    "miss_mean_m",
+    "miss_p90_m",
+    "max_err_mean_m",
+    "max_err_p90_m",
+    "t150_median_s",
+)

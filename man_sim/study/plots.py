@@ -528,10 +528,16 @@ def rtl_tracks(runs: pd.DataFrame, series: pd.DataFrame) -> Iterator[tuple[str, 
             picks = {"median": ga.iloc[(len(ga) - 1) // 2], "worst": ga.iloc[-1]}
             for (label, r), color in zip(picks.items(), ("tab:blue", "tab:red"), strict=True):
                 s = series[series["run_id"] == r["run_id"]]
-                ax.plot(s["true_e"], s["true_n"], color=color, lw=1.0,
-                        label=f"{label}: true ({r['rtl_max_err_m']:.0f} m)")  # fmt: skip
-                ax.plot(s["est_e"], s["est_n"], color=color, lw=1.0, ls="--",
-                        label=f"{label}: estimate")  # fmt: skip
+                ax.plot(
+                    s["true_e"],
+                    s["true_n"],
+                    color=color,
+                    lw=1.0,
+                    label=f"{label}: true ({r['rtl_max_err_m']:.0f} m)",
+                )
+                ax.plot(
+                    s["est_e"], s["est_n"], color=color, lw=1.0, ls="--", label=f"{label}: estimate"
+                )
             for rad in (150.0, 300.0):
                 a = np.linspace(0, 2 * np.pi, 181)
                 ax.plot(rad * np.sin(a), rad * np.cos(a), color="0.6", lw=0.6, ls=":")

@@ -189,6 +189,11 @@ def new_outdir(study: Study, out: Path | None) -> Path:
 # --------------------------------------------------------------------------- the sweep
 
 
+#: Wall time (s) per sortie second of a flight with its filter in the loop, on top of the batch
+#: run (measured: rtl_denied, 460 s, 17.7 s per run on 2 workers with its batch re-run).
+EST_IN_LOOP_S_PER_S = 0.06
+
+
 def _step_cost(arch) -> float:
     """Estimated wall time (s) per filter step of an architecture (a registry entry; measured
     on this machine's kind, ``benchmarks/nav.py`` measures them)."""
@@ -222,6 +227,8 @@ def estimate(study: Study, keys: list[RunKey], jobs: int) -> dict:
         sc, _ = scenario_for(k, settings)
         steps = sc.duration_s * k.rate_hz
         run_s += EST_RUN_OVERHEAD_S + steps * _step_cost(k.architecture)
+        if sc.guidance.source == "nav":  # flown by the run, its filter online in the loop
+            run_s += sc.duration_s * EST_IN_LOOP_S_PER_S
     n_man = sum(not k.architecture.is_reference for k in keys)
     return {
         "runs": len(keys),
