@@ -515,38 +515,38 @@ def identification_figure(run) -> Figure:
 def rtl_tracks(runs: pd.DataFrame, series: pd.DataFrame) -> Iterator[tuple[str, Figure]]:
     """``rtl_tracks`` — the true (solid) and estimated (dashed) ground tracks, north against
     east (m about home, the cross), of the worst and the median run by ``rtl_max_err_m`` of each
-    architecture, one panel per architecture and one figure per IMU grade; the circles are the
+    architecture (among the runs that flew to the end; the title counts the others), one panel
+    per architecture (three to a row) and one figure per IMU grade; the dotted circles are the
     150 m and 300 m limits about home."""
     if "rtl_pass" not in runs or "true_n" not in series:
         return
     for grade, g in runs.groupby("imu_grade", sort=False):
         archs = list(dict.fromkeys(g["architecture"]))
-        fig = Figure(figsize=(4.2 * len(archs), 4.4))
+        ncol = min(3, len(archs))
+        nrow = -(-len(archs) // ncol)
+        fig = Figure(figsize=(4.6 * ncol, 4.4 * nrow))
         for i, arch in enumerate(archs):
-            ax = fig.add_subplot(1, len(archs), i + 1)
-            ga = g[g["architecture"] == arch].sort_values("rtl_max_err_m", na_position="last")
-            picks = {"median": ga.iloc[(len(ga) - 1) // 2], "worst": ga.iloc[-1]}
-            for (label, r), color in zip(picks.items(), ("tab:blue", "tab:red"), strict=True):
-                s = series[series["run_id"] == r["run_id"]]
-                ax.plot(
-                    s["true_e"],
-                    s["true_n"],
-                    color=color,
-                    lw=1.0,
-                    label=f"{label}: true ({r['rtl_max_err_m']:.0f} m)",
-                )
-                ax.plot(
-                    s["est_e"], s["est_n"], color=color, lw=1.0, ls="--", label=f"{label}: estimate"
-                )
+            ax = fig.add_subplot(nrow, ncol, i + 1)
+            ga = g[g["architecture"] == arch]
+            flown = ga[np.isfinite(ga["rtl_max_err_m"].astype(float))].sort_values("rtl_max_err_m")
+            n_pass = int(ga["rtl_pass"].fillna(False).astype(bool).sum())
+            lost = len(ga) - len(flown)
+            title = f"{arch} — {n_pass}/{len(ga)} pass" + (f", {lost} lost" if lost else "")
+            ax.set_title(title)
+            if len(flown):
+                picks = {"median": flown.iloc[(len(flown) - 1) // 2], "worst": flown.iloc[-1]}
+                for (label, r), color in zip(picks.items(), ("tab:blue", "tab:red"), strict=True):
+                    s = series[series["run_id"] == r["run_id"]]
+                    txt = f"{label}: true ({r['rtl_max_err_m']:.0f} m)"
+                    ax.plot(s["true_e"], s["true_n"], color=color, lw=1.0, label=txt)
+                    ax.plot(s["est_e"], s["est_n"], color=color, lw=1.0, ls="--", label="estimate")
             for rad in (150.0, 300.0):
                 a = np.linspace(0, 2 * np.pi, 181)
                 ax.plot(rad * np.sin(a), rad * np.cos(a), color="0.6", lw=0.6, ls=":")
             ax.plot(0, 0, "k+", ms=10)
             ax.set_aspect("equal", adjustable="datalim")
-            ax.set_title(f"{arch} — {int(ga['rtl_pass'].sum())}/{len(ga)} pass")
             ax.set_xlabel("east (m)")
-            if i == 0:
-                ax.set_ylabel("north (m)")
+            ax.set_ylabel("north (m)")
             ax.legend(fontsize=7, loc="best")
         fig.suptitle(f"Return to launch through GPS denial, {grade} IMU")
         fig.tight_layout()
