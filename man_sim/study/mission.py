@@ -168,7 +168,9 @@ def rtl_table(runs: pd.DataFrame) -> pd.DataFrame:
                 "pass_%": 100.0 * k / n,
                 "wilson95_lo_%": 100.0 * lo,
                 "wilson95_hi_%": 100.0 * hi,
-                "limit_m": float(g["rtl_limit_m"].iloc[0]),
+                "limit_m": float(g["rtl_limit_m"].dropna().iloc[0])
+                if g["rtl_limit_m"].notna().any()
+                else math.nan,
                 "miss_mean_m": float(miss.mean()),
                 "miss_p90_m": float(miss.quantile(0.9)),
                 "max_err_mean_m": float(worst.mean()),
