@@ -95,3 +95,28 @@ def test_the_floor_cannot_fly():
     )
     with pytest.raises(ValueError, match="guidance.arch"):
         InLoop(floor)
+
+
+@pytest.mark.parametrize(
+    ("guidance", "message"),
+    [
+        ("{source: compass}", "guidance.source: Input should be 'truth' or 'nav'"),
+        ("{source: nav, arch: kalman}", "guidance.arch: 'kalman' cannot fly the aircraft"),
+    ],
+)
+def test_bad_guidance_is_a_one_line_error(tmp_path, monkeypatch, capsys, guidance, message):
+    from man_sim.core.paths import PKG
+    from studies.sweep import cli as sweep_main
+
+    text = (PKG.parent / "scenarios" / "rtl_denied.yaml").read_text()
+    (tmp_path / "scenarios").mkdir()
+    bad = text.replace("guidance: {source: nav}", f"guidance: {guidance}")
+    (tmp_path / "scenarios" / "rtl_bad.yaml").write_text(
+        bad.replace("name: rtl_denied", "name: rtl_bad")
+    )
+    study = tmp_path / "bad.yaml"
+    study.write_text("name: bad\nscenarios: [rtl_bad]\ngrid:\n  architecture: [full]\n")
+    monkeypatch.setenv("MAN_SIM_PATH", str(tmp_path))
+    assert sweep_main([str(study), "--dry-run"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and message in err[0] and "scenarios.0" in err[0]

@@ -333,6 +333,14 @@ def check_scenario(name: str, source: str | Path, key: str):
         sc, _ = load_scenario(name)
     except ConfigError as err:
         raise ConfigError(source, key, f"scenario {name!r}: {err}") from None
+    arch = sc.guidance.arch
+    if arch is not None and (arch not in registry.ARCHITECTURES or arch == "floor"):
+        raise ConfigError(
+            source,
+            key,
+            f"scenario {name!r}: guidance.arch: {arch!r} cannot fly the aircraft (expected a "
+            f"registry architecture other than 'floor': {', '.join(registry.ARCHITECTURES)})",
+        )
     return sc
 
 
