@@ -561,4 +561,19 @@ def run_metric_table(rows: list[dict]) -> pd.DataFrame:
     df.loc["NEES / state"] = [r.get("nees", np.nan) for r in rows]
     df.loc["within ±3σ, velocity"] = [r.get("in3s_vel", np.nan) for r in rows]
     df.loc["within ±3σ, attitude"] = [r.get("in3s_att", np.nan) for r in rows]
+    for key, label in RTL_ROWS.items():  # a return-to-launch sortie's mission metrics
+        if any(key in r for r in rows):
+            df.loc[label] = [float(r.get(key, np.nan)) for r in rows]
     return df.round(4)
+
+
+#: The mission metrics of a return-to-launch run (:mod:`man_sim.study.mission`) in
+#: :func:`run_metric_table`, with their labels.
+RTL_ROWS: dict[str, str] = {
+    "rtl_max_err_m": "RTL: largest error after the cut (m)",
+    "rtl_final_err_m": "RTL: final error (m)",
+    "rtl_miss_m": "RTL: loiter centre from home (m)",
+    "rtl_t150_s": "RTL: time to a 150 m error (s)",
+    "rtl_pass": "RTL: pass (1) at the limit",
+    "rtl_limit_m": "RTL: limit (m)",
+}
