@@ -416,7 +416,7 @@ name: rtl_tiny
 scenarios: [rtl_denied]
 seeds: 1
 study_seed: 7
-duration_s: 170
+duration_s: 135
 grid:
   architecture: [ins, full]
   imu_grade: [tactical]
