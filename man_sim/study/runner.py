@@ -190,8 +190,8 @@ def new_outdir(study: Study, out: Path | None) -> Path:
 
 
 #: Wall time (s) per sortie second of a flight with its filter in the loop, on top of the batch
-#: run (measured: rtl_denied, 460 s, 17.7 s per run on 2 workers with its batch re-run).
-EST_IN_LOOP_S_PER_S = 0.06
+#: run (measured: the 10-seed rtl study, 120 runs of rtl_denied, 460 s, in 1,201 s on 2 workers).
+EST_IN_LOOP_S_PER_S = 0.035
 
 
 def _step_cost(arch) -> float:
