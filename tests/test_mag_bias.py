@@ -13,9 +13,10 @@ import pytest
 from man_sim.core.airframe import default_xml, load_airframe
 from man_sim.nav import layout as L
 from man_sim.nav import registry, tuning
-from man_sim.nav.man import StrapdownInputs, run_strapdown
+from man_sim.nav.man import run_strapdown
 from man_sim.nav.tuning import Expectation, derive
 from man_sim.sensors import SensorConfig, resolve_grade, synthesize
+from man_sim.study import navigation as nv
 from man_sim.study.inputs import nav_inputs
 from man_sim.study.keys import RunKey, Settings
 from man_sim.study.pipeline import truth_for
@@ -47,19 +48,7 @@ def _run(arch_name, gps_phase):
     )
     x0 = np.zeros(arch.n)
     x0[: L.NAV] = inp.truth9[0]
-    si = StrapdownInputs(
-        inp.t,
-        inp.dv,
-        inp.dth,
-        inp.controls,
-        inp.rho,
-        inp.tas,
-        inp.alpha,
-        inp.beta,
-        inp.h,
-        inp.mag / mn,
-        inp.gps,
-    )
+    si = nv.inputs_view(inp, inp.mag / mn, gps_start=True)
     res = run_strapdown(si, arch, load_airframe(default_xml()), x0, tun.p0**2, tun)
     return arch, tun, res
 

@@ -149,6 +149,19 @@ def _same_outputs(out: Path, ref: Path) -> None:
         assert (out / "tables" / f.name).read_text() == f.read_text(), f.name
 
 
+def _dask_sweep(distributed, study: Path, out: Path) -> Path:
+    """The sweep of ``study`` into ``out`` on a local 2-worker dask cluster (exit 0 asserted)."""
+    cluster = distributed.LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None
+    )
+    try:
+        args = ["--backend", "dask", "--scheduler", cluster.scheduler_address]
+        assert sweep_main([str(study), "--out", str(out), "-q", *args]) == 0
+    finally:
+        cluster.close()
+    return out
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("kind", list(DESIGNS))
 def test_same_numbers_jobs_1_2_and_dask(tmp_path, kind):
@@ -159,26 +172,7 @@ def test_same_numbers_jobs_1_2_and_dask(tmp_path, kind):
     for name, args in (("j1", ["--jobs", "1"]), ("j2", ["--jobs", "2"])):
         outs[name] = tmp_path / name
         assert sweep_main([str(p), "--out", str(outs[name]), "-q", *args]) == 0
-    cluster = distributed.LocalCluster(
-        n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None
-    )
-    try:
-        outs["dask"] = tmp_path / "dask"
-        rc = sweep_main(
-            [
-                str(p),
-                "--out",
-                str(outs["dask"]),
-                "-q",
-                "--backend",
-                "dask",
-                "--scheduler",
-                cluster.scheduler_address,
-            ]
-        )
-        assert rc == 0
-    finally:
-        cluster.close()
+    outs["dask"] = _dask_sweep(distributed, p, tmp_path / "dask")
     ref = _metrics(outs["j1"])
     assert len(ref) == n_runs and (ref["status"] == "ok").all()
     for name in ("j2", "dask"):
@@ -439,15 +433,7 @@ def test_runs_flown_on_the_estimate_are_deterministic_and_resume(tmp_path):
     for name, args in (("j1", ["--jobs", "1"]), ("j2", ["--jobs", "2"])):
         outs[name] = tmp_path / name
         assert sweep_main([str(p), "--out", str(outs[name]), "-q", *args]) == 0
-    cluster = distributed.LocalCluster(
-        n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None
-    )
-    try:
-        outs["dask"] = tmp_path / "dask"
-        args = ["--backend", "dask", "--scheduler", cluster.scheduler_address]
-        assert sweep_main([str(p), "--out", str(outs["dask"]), "-q", *args]) == 0
-    finally:
-        cluster.close()
+    outs["dask"] = _dask_sweep(distributed, p, tmp_path / "dask")
     out = tmp_path / "killed"
     rc, _, _ = _sweep_stopped(p, out, jobs=1, stop_at=1, how="kill")
     assert rc == -signal.SIGKILL and len(list((out / "runs").glob("*.json"))) == 1

@@ -206,25 +206,7 @@ class OnlineStrapdown(_Stepped):
 
     def step(self, s: Sample) -> Estimate:
         """Fuse the sample of the next step and return the estimate at ``s.t``."""
-        k, _ = self._next(self._raw.t, s)
-        self._write(k, s)
-        self._measure(k)
-        su = self._su
-        code, kf = SD.strapdown_steps(
-            k,
-            k + 1,
-            su.inp,
-            su.model,
-            su.cfg,
-            self._x,
-            self._P,
-            self._w,
-            self._X,
-            self._Pd,
-            self._P9,
-            self._INN,
-        )
-        return self._done(k, s, int(code), int(kf), self._X, self._Pd)
+        return self.steps([s])
 
     def steps(self, samples: list[Sample]) -> Estimate:
         """Fuse the samples of the next ``len(samples)`` steps in one kernel call and return

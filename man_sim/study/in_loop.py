@@ -18,13 +18,14 @@ import numpy as np
 
 from man_sim.core import truth as T
 from man_sim.nav import layout as L
-from man_sim.nav.man import StrapdownInputs
 from man_sim.nav.online import Estimate, OnlineStrapdown, sample_at
 from man_sim.nav.start import outage_step
 from man_sim.sensors.stream import SensorStream
 from man_sim.study.inputs import InputStream
 from man_sim.study.navigation import (
+    inputs_view,
     online_for,
+    planned_problem,
     start_from,
     strapdown_plan,
     told_field,
@@ -62,22 +63,9 @@ class InLoop:
         self._truth0 = np.array([cols[c][0] for c in T.NAV])
         if self._strapdown:
             self._plan = strapdown_plan(spec, t, self._truth0, k0 is not None, k0 or 0)
-        self._mag = np.full_like(inp.mag, np.nan)
-        gps = inp.gps if k0 is not None else np.full_like(inp.gps, np.nan)
+        self._mag = np.full_like(inp.mag, np.nan)  # filled as the steps become final
         self._mn = told_field(spec)
-        self.si = StrapdownInputs(
-            t,
-            inp.dv,
-            inp.dth,
-            inp.controls,
-            inp.rho,
-            inp.tas,
-            inp.alpha,
-            inp.beta,
-            inp.h,
-            self._mag,
-            gps,
-        )
+        self.si = inputs_view(inp, self._mag, k0 is not None)
 
     def estimate(self, cols, k: int, last: bool = False) -> Estimate | None:
         """The filter after every step that truth rows 0..``k`` make final (None before its
@@ -93,18 +81,7 @@ class InLoop:
             return self.last
         j0 = s.start
         if j0 == 0:
-            arch, x0, tun, t_cons = self._plan
-            self.filter = OnlineStrapdown(
-                arch,
-                self.spec.airframe,
-                x0,
-                tun.p0**2,
-                tun,
-                sample_at(self.si, 0),
-                len(self.si.t),
-                self.spec.settings.sigma,
-                t_consider=t_cons,
-            )
+            self.filter = planned_problem(self.spec, self.si, self._plan).online()
             j0 = 1
         if j0 < s.stop and (self.last is None or self.last.status == "ok"):
             # a diverged filter takes no further step: the guidance keeps its last estimate

@@ -178,10 +178,17 @@ def strapdown_inputs(spec: RunSpec, inp: NavInputs, st: Start) -> StrapdownInput
     """The run's sensors as the filters take them (:class:`~man_sim.nav.man.StrapdownInputs`,
     from t = 0): raw increments, every aiding row, the magnetometer over the told Earth field's
     magnitude, and GPS only when the sortie has a GPS phase."""
-    mn = told_field(spec)
-    # a sortie without a GPS outage is GPS-denied from t = 0 for every filter (the scenario
-    # contract, :class:`man_sim.flight.scenario.Gps`): the GPS rows see no sample
-    gps = inp.gps if st.gps_start else np.full_like(inp.gps, np.nan)
+    return inputs_view(inp, inp.mag / told_field(spec), st.gps_start)
+
+
+def inputs_view(inp, mag: np.ndarray, gps_start: bool) -> StrapdownInputs:
+    """:class:`~man_sim.nav.man.StrapdownInputs` over the arrays of ``inp`` (a
+    :class:`~man_sim.study.inputs.NavInputs` or an :class:`~man_sim.study.inputs.InputStream`),
+    with the magnetometer rows ``mag`` (the body field over the told |mⁿ|); the GPS rows are
+    ``inp.gps`` when the sortie has a GPS phase, NaN otherwise (a sortie without a GPS outage is
+    GPS-denied from t = 0 for every filter, the scenario contract of
+    :class:`man_sim.flight.scenario.Gps`)."""
+    gps = inp.gps if gps_start else np.full_like(inp.gps, np.nan)
     return StrapdownInputs(
         inp.t,
         inp.dv,
@@ -192,7 +199,7 @@ def strapdown_inputs(spec: RunSpec, inp: NavInputs, st: Start) -> StrapdownInput
         inp.alpha,
         inp.beta,
         inp.h,
-        inp.mag / mn,
+        mag,
         gps,
     )
 
@@ -201,8 +208,14 @@ def strapdown_problem(spec: RunSpec, inp: NavInputs, st: Start) -> StrapdownProb
     """The strapdown run of ``spec`` from t = 0: raw increments (the filter calibrates the IMU
     itself while GPS is up; consider blocks freeze at the outage), all sensor rows
     (:func:`strapdown_inputs`) and :func:`strapdown_plan`'s start and tuning."""
-    arch, x0, tun, t_cons = strapdown_plan(spec, inp.t, inp.truth9[0], st.gps_start, st.k0)
-    si = strapdown_inputs(spec, inp, st)
+    plan = strapdown_plan(spec, inp.t, inp.truth9[0], st.gps_start, st.k0)
+    return planned_problem(spec, strapdown_inputs(spec, inp, st), plan)
+
+
+def planned_problem(spec: RunSpec, si: StrapdownInputs, plan) -> StrapdownProblem:
+    """The :class:`StrapdownProblem` of :func:`strapdown_plan`'s (arch, x0, tuning, t_consider)
+    over the inputs ``si``."""
+    arch, x0, tun, t_cons = plan
     return StrapdownProblem(
         si, arch, spec.airframe, x0, tun.p0**2, tun, spec.settings.sigma, t_cons
     )
